@@ -38,25 +38,30 @@ OutletProfile bin_samples(const OutletSamples& s, double y0, double y1, int bins
                           const std::vector<double>* bin_flux) {
   if (bins < 1 || !(y1 > y0)) throw Error("hybrid: bad outlet bins");
   OutletProfile p;
-  std::vector<double> sum(bins, 0.0), sum2(bins, 0.0);
+  std::vector<double> sumw(bins, 0.0), sumw2(bins, 0.0), sum(bins, 0.0), sum2(bins, 0.0);
   std::vector<long long> n(bins, 0);
   const double dy = (y1 - y0) / bins;
   for (std::size_t q = 0; q < s.y.size(); ++q) {
     if (only_batch >= 0 && s.batch[q] != only_batch) continue;
     const int k = std::clamp(static_cast<int>((s.y[q] - y0) / dy), 0, bins - 1);
-    sum[k] += s.c[q];
-    sum2[k] += s.c[q] * s.c[q];
+    const double wq = s.w.empty() ? 1.0 : s.w[q];
+    sumw[k] += wq;
+    sumw2[k] += wq * wq;
+    sum[k] += wq * s.c[q];
+    sum2[k] += wq * s.c[q] * s.c[q];
     ++n[k];
   }
   for (int k = 0; k < bins; ++k) {
-    if (n[k] == 0) continue;
-    const double mean = sum[k] / n[k];
-    // Sample variance within the bin; the standard error of its mean is s / sqrt(n).
-    const double s2 = n[k] > 1 ? std::max(sum2[k] - n[k] * mean * mean, 0.0) / (n[k] - 1) : 0.0;
+    if (n[k] == 0 || !(sumw[k] > 0.0)) continue;
+    const double mean = sum[k] / sumw[k];
+    // Weighted variance within the bin; the standard error of its mean is s / sqrt(n_eff),
+    // n_eff = (sum w)^2 / sum w^2 (the count for equal weights).
+    const double neff = sumw[k] * sumw[k] / sumw2[k];
+    const double s2 = neff > 1.0 ? std::max(sum2[k] / sumw[k] - mean * mean, 0.0) * neff / (neff - 1.0) : 0.0;
     p.y.push_back(y0 + (k + 0.5) * dy);
-    p.weight.push_back(bin_flux ? (*bin_flux)[k] : static_cast<double>(n[k]));
+    p.weight.push_back(bin_flux ? (*bin_flux)[k] : sumw[k]);
     p.c.push_back(mean);
-    p.c_error.push_back(n[k] > 1 ? std::sqrt(s2 / n[k]) : 0.0);
+    p.c_error.push_back(neff > 1.0 ? std::sqrt(s2 / neff) : 0.0);
     p.count.push_back(n[k]);
   }
   return p;

@@ -36,21 +36,25 @@ struct MixingMeasures {
 // From a profile (grid method, or binned samples with the noise floor subtracted).
 MixingMeasures measure_profile(const OutletProfile& p);
 
-// Samples crossing the outlet: height, concentration and a batch label (a walker group, or a
-// time window) used for the standard error.
+// Samples crossing the outlet: height, concentration, a batch label (a walker group, or a
+// time window) used for the standard error, and a weight: 1 for a crossing (it stands for an
+// equal share of the flux), the normal velocity for a particle sampled in a slab before the
+// outlet (a particle of equal volume carries the flux u l0 across the slab).
 struct OutletSamples {
-  std::vector<double> y, c;
+  std::vector<double> y, c, w;
   std::vector<int> batch;
-  void add(double yy, double cc, int b) {
+  void add(double yy, double cc, int b, double ww = 1.0) {
     y.push_back(yy);
     c.push_back(cc);
     batch.push_back(b);
+    w.push_back(ww);
   }
 };
 
-// Bins [y0, y1] into `bins` equal bins. Each bin's weight is its sample count (crossings are
-// flux-weighted by construction), or bin_flux[k] when given (samples of the concentration
-// near the outlet plane, weighted by the grid's outflow through the bin).
+// Bins [y0, y1] into `bins` equal bins. Each bin's c is the weighted mean of its samples and
+// its weight the sum of their weights (the count for crossings), or bin_flux[k] when given (the
+// grid's outflow through the bin: biased when the samples cover the bins unevenly, as particle
+// rows do; docs/mixing.md).
 OutletProfile bin_samples(const OutletSamples& s, double y0, double y1, int bins,
                           int only_batch = -1, const std::vector<double>* bin_flux = nullptr);
 

@@ -7,6 +7,7 @@
 #include "common/resources.hpp"
 #include "flow/memory.hpp"
 #include "hybrid/random_walk.hpp"
+#include "hybrid/shift_stability.hpp"
 #include "pamg/error.hpp"
 #include "pamg/particles/neighbors.hpp"
 #include "pamg/particles/shifting.hpp"
@@ -87,10 +88,23 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p) {
   std::vector<double> newest(rows, 0.5 * l0 - buffer), row_u(rows);
   for (int m = 0; m < rows; ++m) row_u[m] = inlet_velocity(flow.inlet, (m + 0.5) * l0, w);
 
+  // Xu's coefficient, bounded so that one shift does not overshoot the lattice (shift_stability).
+  res.shift_beta = stable_shift_beta(hy.shift_beta, hy.courant, hy.re);
+  // The mixedness sum c (1 - c) over the channel's particles: its change by the diffusion and
+  // by the shift's correction, and the shifts' mean square, accumulated over the run.
+  auto mixedness = [&](const std::vector<double>& cc) {
+    double q = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (x[i][0] >= 0.0 && x[i][0] < L) q += cc[i] * (1.0 - cc[i]);
+    return q;
+  };
+  double mix_by_diffusion = 0.0, mix_by_shift = 0.0, shift_sq = 0.0;
+  long long shifted = 0;
   LsmpsDiffusion diffusion(diff, l0, hy.re, hy.implicit_threshold, hy.solver, hy.tolerance);
   DiffusionStats dstats;
   pp::NeighborSearch<2> search(re);
-  OutletSamples samples, slab;
+  OutletSamples samples, slab, slab_grid;
+  std::vector<Vec2> xs, us;
   const double window = (t_end - t_start) / hy.batches;
   long long particle_sum = 0;
   std::vector<Vec2> x_old, grad;
@@ -149,10 +163,13 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p) {
       roles[i] = (x[i][0] < 0.0 || x[i][0] > L + re) ? pp::Role::dirichlet : pp::Role::unknown;
     const MirroredSet ms = mirror_walls(g, x, roles, re);
     const auto nbr = line_of_sight(g, ms, search.build(ms.x));
+    const double q0 = mixedness(c);
     diffusion.step(ms, nbr, dt, c, dstats, &grad);
-    if (hy.shift_beta > 0.0) {
+    const double q1 = mixedness(c);
+    mix_by_diffusion += q1 - q0;
+    if (res.shift_beta > 0.0) {
       pp::XuShiftParams sp;
-      sp.beta = hy.shift_beta;
+      sp.beta = res.shift_beta;
       sp.u_max = vel.max_speed();
       sp.dt = dt;
       const auto dr = pp::shift_xu<2>(ms.x, nbr, sp);
@@ -164,13 +181,24 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p) {
         const Vec2 q = x[i] + d;
         if (q[0] < 0.0 || q[0] >= L || !g.fluid_at(q[0], q[1])) continue;
         x[i] = q;
+        shift_sq += d.squaredNorm();
+        ++shifted;
         if (roles[i] == pp::Role::unknown) c[i] = std::clamp(c[i] + d.dot(grad[i]), 0.0, 1.0);
       }
+      mix_by_shift += mixedness(c) - q1;
     }
     if (t > t_start) {
       const int batch = std::min(static_cast<int>((t - t_start) / window), hy.batches - 1);
+      xs.clear();
       for (std::size_t i = 0; i < x.size(); ++i)
-        if (x[i][0] >= L - l0 && x[i][0] < L) slab.add(x[i][1], c[i], batch);
+        if (x[i][0] >= L - l0 && x[i][0] < L) {
+          xs.push_back(x[i]);
+          slab_grid.add(x[i][1], c[i], batch);
+        }
+      us.resize(xs.size());
+      vel(xs, us);
+      for (std::size_t k = 0; k < xs.size(); ++k)
+        slab.add(xs[k][1], slab_grid.c[slab_grid.c.size() - xs.size() + k], batch, std::max(us[k][0], 0.0));
     }
     particle_sum += static_cast<long long>(x.size());
     if (p.progress && (s + 1) % 500 == 0)
@@ -180,6 +208,8 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p) {
   res.implicit = dstats.implicit;
   res.solves = dstats.solves;
   res.fallbacks = dstats.fallbacks;
+  res.shift_rms = shifted > 0 ? std::sqrt(shift_sq / shifted) / l0 : 0.0;
+  res.shift_to_diffusion = mix_by_diffusion != 0.0 ? mix_by_shift / mix_by_diffusion : 0.0;
   res.mean_particles = steps > 0 ? particle_sum / steps : 0;
   // The grid's outflow per bin (the outlet faces are rows of the bottom band).
   OutletProfile faces;
@@ -193,8 +223,9 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p) {
   for (std::size_t k = 0; k < flux_bins.y.size(); ++k)
     bin_flux[std::clamp(static_cast<int>(flux_bins.y[k] / w * p.bins), 0, p.bins - 1)] =
         flux_bins.weight[k];
-  res.measures = measure_samples(slab, 0.0, w, p.bins, hy.batches, &bin_flux);
-  res.outlet = bin_samples(slab, 0.0, w, p.bins, -1, &bin_flux);
+  res.measures = measure_samples(slab, 0.0, w, p.bins, hy.batches);
+  res.outlet = bin_samples(slab, 0.0, w, p.bins);
+  res.slab_grid_flux = measure_samples(slab_grid, 0.0, w, p.bins, hy.batches, &bin_flux);
   res.crossings = measure_samples(samples, 0.0, w, p.bins, hy.batches);
   for (std::size_t i = 0; i < x.size(); ++i)
     if (x[i][0] >= 0.0 && x[i][0] < L) res.field.push_back({x[i][0], x[i][1], c[i]});

@@ -28,8 +28,9 @@ struct HybridRunParams {
 
 struct HybridResult {
   OutletProfile outlet;
-  MixingMeasures measures;     // particles in the slab [L - l0, L), weighted by the grid outflow
+  MixingMeasures measures;     // particles in the slab [L - l0, L), weighted by their velocity
   MixingMeasures crossings;    // the particles crossing x = L, weighted by their count
+  MixingMeasures slab_grid_flux;  // the slab's bins weighted by the grid outflow (biased)
   double seconds = 0.0;
   long long mean_particles = 0;
   double steps = 0;
@@ -38,6 +39,9 @@ struct HybridResult {
   double diffusion_number = 0.0;  // D dt / l0^2
   SystemStats solves;
   long long fallbacks = 0, wall_corrections = 0;
+  double shift_beta = 0.0;          // Xu's coefficient used (stable_shift_beta of the scene's)
+  double shift_rms = 0.0;           // RMS shift per step, in l0
+  double shift_to_diffusion = 0.0;  // change of sum c (1 - c) by the shift over that by diffusion
   std::vector<std::array<double, 3>> field;  // the particles at the end (x, y, c)
 };
 

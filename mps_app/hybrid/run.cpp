@@ -75,9 +75,13 @@ CaseResult run_case(const Scene& s, Method m, const FlowField& flow, bool progre
                  {"linear_iterations", static_cast<double>(res.solves.iterations)},
                  {"lsmps_fallbacks", static_cast<double>(res.fallbacks)},
                  {"wall_corrections", static_cast<double>(res.wall_corrections)},
+                 {"shift_beta", res.shift_beta},
+                 {"shift_rms", res.shift_rms},
+                 {"shift_to_diffusion", res.shift_to_diffusion},
                  {"mixing_index_crossings", res.crossings.mixing_index},
                  {"mixing_index_crossings_error", res.crossings.mixing_index_error},
-                 {"mean_crossings", res.crossings.mean}};
+                 {"mean_crossings", res.crossings.mean},
+                 {"mixing_index_slab_grid_flux", res.slab_grid_flux.mixing_index}};
     r.field = res.field;
   }
   return r;

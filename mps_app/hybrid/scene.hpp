@@ -19,7 +19,7 @@ struct HybridParams {
   int particles_per_width = 16;   // l0 = w / this
   double courant = 1.0;           // dt = courant l0 / u_max (Heun, smooth steady field)
   double re = 3.1;                // LSMPS radius in l0
-  double shift_beta = 0.04;       // Xu et al. 2009
+  double shift_beta = 0.04;       // Xu et al. 2009; bounded by stable_shift_beta at run time
   double implicit_threshold = 0.05;  // implicit diffusion when D dt / l0^2 exceeds this
   double flow_throughs = 1.2;     // simulated time before sampling, in mean transit times
   double sample_throughs = 0.6;   // sampling window, in mean transit times
