@@ -50,6 +50,44 @@ TEST(HybridMixing, NoiseFloorOfBinnedSamplesIsSubtracted) {
   EXPECT_GT(m.mixing_index_error, 0.0);
 }
 
+TEST(HybridMixing, VelocityWeightedSlabSamplesRecoverAKnownProfile) {
+  // Particles of a steady profile c(y) in a slab before the outlet, sampled every step: 16
+  // rows (one particle per row and step, weight u(y)), plus a few strays near the walls where
+  // the shifting moved a particle off its row (c = 0 or 1 there), each in a bin of its own.
+  // Weighted by their velocity, the samples give the flux-weighted M of the rows; the grid's
+  // outflow per bin gives each stray bin the weight of a full row and biases M low.
+  auto u = [](double y) { return 6.0 * y * (1.0 - y); };
+  auto c = [](double y) { return 0.5 * (1.0 + std::erf((y - 0.5) / 0.1)); };
+  h::OutletSamples s;
+  double wsum = 0, cw = 0;
+  for (int m = 0; m < 16; ++m) {
+    const double y = (m + 0.5) / 16;
+    wsum += u(y);
+    cw += u(y) * c(y);
+  }
+  const double mean = cw / wsum;
+  double var = 0;
+  for (int m = 0; m < 16; ++m) {
+    const double y = (m + 0.5) / 16;
+    var += u(y) * (c(y) - mean) * (c(y) - mean) / wsum;
+  }
+  const double exact = 1.0 - std::sqrt(var / (mean * (1.0 - mean)));
+  for (int step = 0; step < 200; ++step) {
+    for (int m = 0; m < 16; ++m) {
+      const double y = (m + 0.5) / 16;
+      s.add(y, c(y), step % 10, u(y));
+    }
+    if (step % 20 == 0)
+      for (double y : {0.045, 0.075, 0.105, 0.895, 0.925, 0.955}) s.add(y, c(y), step % 10, u(y));
+  }
+  const auto m = h::measure_samples(s, 0.0, 1.0, 100, 10);
+  EXPECT_NEAR(m.mixing_index, exact, 0.01 * exact);
+  std::vector<double> bin_flux(100);
+  for (int k = 0; k < 100; ++k) bin_flux[k] = u((k + 0.5) / 100) / 100;
+  const auto biased = h::measure_samples(s, 0.0, 1.0, 100, 10, &bin_flux);
+  EXPECT_LT(biased.mixing_index, 0.95 * exact);
+}
+
 TEST(HybridMixing, LimitersAreTvdAndSecondOrder) {
   for (auto l : {h::Limiter::minmod, h::Limiter::van_leer, h::Limiter::superbee}) {
     EXPECT_DOUBLE_EQ(h::limit(l, 1.0), 1.0) << h::to_string(l);
