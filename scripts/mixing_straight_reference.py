@@ -2,7 +2,7 @@
 """The reference of the hybrid's straight-channel checks (docs/mixing.md, test_hybrid_shift):
 two streams (c = 0 below, 1 above y = w/2) in a straight channel with the parabolic profile
 u = 6 U y (1 - y), axial diffusion neglected: u c_x = D c_yy, zero flux at the walls, marched
-in x by backward Euler (800 cells across, 4000 steps; 400 x 2000 agrees to 1e-4).
+in x by backward Euler (4000 cells across, 4000 steps; 800 cells agree to 1e-4 up to Pe 1e4).
 Prints the outlet's flow-weighted mixing index M = 1 - sigma/sigma0, and M from the profile
 sampled at K particle rows y = (m + 1/2)/K (the hybrid's quadrature).
 Usage: mixing_straight_reference.py LENGTH PE [PE ...]"""
@@ -12,7 +12,7 @@ import numpy as np
 from scipy.linalg import solve_banded
 
 
-def profile(pe, length, n=800, nx=4000):
+def profile(pe, length, n=4000, nx=4000):
     d, h = 1.0 / pe, 1.0 / n
     y = (np.arange(n) + 0.5) * h
     u = 6 * y * (1 - y)

@@ -15,15 +15,18 @@ import matplotlib.pyplot as plt
 
 
 def read(paths):
-    rows = []
+    """The rows of every CSV, each tagged with its file (its run). A case measured in more
+    than one run (method, Pe, grid, particles) keeps the row of the last file given."""
+    rows = {}
     for p in paths:
         with open(p) as f:
             lines = [l for l in f if not l.startswith("#")]
-        rows += list(csv.DictReader(lines))
-    for r in rows:
-        for k in ("pe", "mixing_index", "mixing_index_error", "seconds"):
-            r[k] = float(r[k])
-    return rows
+        for r in csv.DictReader(lines):
+            for k in ("pe", "mixing_index", "mixing_index_error", "seconds"):
+                r[k] = float(r[k])
+            r["run"] = p
+            rows[(r["method"], r["pe"], r["grid_resolution"], r["particles_per_width"])] = r
+    return list(rows.values())
 
 
 def label(r):
@@ -61,7 +64,7 @@ def main():
         finest = max(int(x["grid_resolution"]) for x in rows)
         ls = "-" if int(g[0]["grid_resolution"]) == finest else "--"
         if m == "hybrid":
-            ls = {"16": ":", "24": "--"}.get(g[0]["particles_per_width"], "-")
+            ls = {"16": ":", "24": "--", "32": "-."}.get(g[0]["particles_per_width"], "-")
         ax.errorbar([r["pe"] for r in g], [r["mixing_index"] for r in g],
                     yerr=[r["mixing_index_error"] for r in g], marker="o", ms=4, capsize=3,
                     color=style.get(m, "gray"), ls=ls, label=name)
@@ -86,8 +89,8 @@ def main():
                 if r["pe"] != pe:
                     continue
                 dev = abs(r["mixing_index"] - mref) / mref
-                if r["method"] == "mc":
-                    dev = max(r["mixing_index_error"] / mref, 1e-4)  # its own standard error
+                if r["method"] == "mc" and int(r["grid_resolution"]) == ref[pe][2]:
+                    dev = max(r["mixing_index_error"] / mref, 1e-4)  # the reference: its standard error
                 ax.plot(r["seconds"], max(dev, 1e-4), "o", color=style.get(r["method"], "gray"))
                 ax.annotate(name, (r["seconds"], max(dev, 1e-4)), fontsize=6)
         ax.axhline(0.05, color="gray", ls=":", lw=1)
@@ -122,7 +125,8 @@ def main():
     print("| Pe | method | grid cells/w | particles/w | cells, walkers or particles | M | ± | "
           "(M - M_mc)/M_mc | CPU s | s / s_mc |")
     print("|---|---|---|---|---|---|---|---|---|---|")
-    secs_mc = {r["pe"]: r["seconds"] for r in rows
+    # CPU time over MC's of the same run only (seconds of runs at other loads do not compare).
+    secs_mc = {(r["run"], r["pe"]): r["seconds"] for r in rows
                if r["method"] == "mc" and int(r["grid_resolution"]) == ref.get(r["pe"], (0, 0, -1))[2]}
     order = {"mc": 0, "hybrid": 1, "fvm2": 2, "fvm": 3}
     for r in sorted(rows, key=lambda r: (r["pe"], order.get(r["method"], 9), r["grid_resolution"],
@@ -131,7 +135,9 @@ def main():
         dev = (r["mixing_index"] - mref) / mref
         print(f"| {r['pe']:g} | {r['method']} | {r['grid_resolution']} | {r['particles_per_width'] or '-'} | "
               f"{r['particles_or_cells']} | {r['mixing_index']:.4f} | {r['mixing_index_error']:.4f} | "
-              f"{100 * dev:+.0f} % | {r['seconds']:.2f} | {r['seconds'] / secs_mc.get(r['pe'], float('nan')):.3g} |")
+              f"{100 * dev:+.1f} % | {r['seconds']:.2f} | "
+              + (f"{r['seconds'] / secs_mc[(r['run'], r['pe'])]:.3g} |" if (r["run"], r["pe"]) in secs_mc
+                 else "- |"))
     print("wrote", os.path.join(out, "mixing_pe.png"), "mixing_cost.png", "mixing_fields.png")
 
 

@@ -3,13 +3,14 @@
 // Each step: Heun advection with the MLS velocity; walls reflect particles; samples at the
 // outlet plane; removal beyond the outlet buffer and seeding in rows at the inlet buffer;
 // mirrors and line of sight; LSMPS type-A diffusion (implicit through the library when
-// D dt / l0^2 calls for it); Xu shifting with the concentration corrected by the LSMPS
-// gradient (c += dr . grad c). Particles start on a lattice with the unmixed advected state
+// D dt / l0^2 calls for it); Xu shifting, its coefficient bounded to a stable gain
+// (shift_stability.hpp), with the concentration corrected by the LSMPS gradient
+// (c += dr . grad c). Particles start on a lattice with the unmixed advected state
 // (unmixed_concentration) and the outlet is sampled after `flow_throughs` mean transit times,
 // for `sample_throughs` more: every step, the particles in the slab one spacing upstream of the
-// outlet plane give c per bin, weighted by the grid's outflow through the bin (counting the
-// crossing particles instead weights by the particle density, which the MLS velocity, not
-// exactly divergence-free, and the shifting make uneven: reported as `crossings`).
+// outlet plane are samples weighted by their velocity (each stands for an equal volume); the
+// particles crossing the plane, counted (MC's estimator), are reported as `crossings`, and the
+// slab binned with the grid's outflow per bin (biased by the uneven rows) as `slab_grid_flux`.
 #include <array>
 #include <vector>
 

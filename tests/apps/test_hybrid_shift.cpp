@@ -67,7 +67,7 @@ TEST(HybridShift, BoundedShiftKeepsTheMixingOfAStraightChannel) {
   // Two streams along a straight channel of length 4 at Pe = 1e3: the shifted run mixes as
   // the unshifted one (with beta = 0.04 unbounded, M fell from 0.18 to 0.03 in the 8-long
   // channel: the shift ran at its 0.2 l0 cap every step). The marching solution of
-  // u c_x = D c_yy (parabolic u, 800 cells across; scripts/mixing_straight_reference.py)
+  // u c_x = D c_yy (parabolic u; scripts/mixing_straight_reference.py)
   // gives M = 0.1318.
   h::ChannelParams cp;
   cp.periods = 0;
