@@ -105,6 +105,7 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p) {
   pp::NeighborSearch<2> search(re);
   OutletSamples samples, slab, slab_grid;
   std::vector<Vec2> xs, us;
+  std::vector<double> cs;
   const double window = (t_end - t_start) / hy.batches;
   long long particle_sum = 0;
   std::vector<Vec2> x_old, grad;
@@ -189,16 +190,20 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p) {
     }
     if (t > t_start) {
       const int batch = std::min(static_cast<int>((t - t_start) / window), hy.batches - 1);
+      // The slab's particles, weighted by the flux u_x l0 each carries (equal volumes).
       xs.clear();
+      cs.clear();
       for (std::size_t i = 0; i < x.size(); ++i)
         if (x[i][0] >= L - l0 && x[i][0] < L) {
           xs.push_back(x[i]);
-          slab_grid.add(x[i][1], c[i], batch);
+          cs.push_back(c[i]);
         }
       us.resize(xs.size());
       vel(xs, us);
-      for (std::size_t k = 0; k < xs.size(); ++k)
-        slab.add(xs[k][1], slab_grid.c[slab_grid.c.size() - xs.size() + k], batch, std::max(us[k][0], 0.0));
+      for (std::size_t k = 0; k < xs.size(); ++k) {
+        slab.add(xs[k][1], cs[k], batch, std::max(us[k][0], 0.0));
+        slab_grid.add(xs[k][1], cs[k], batch);
+      }
     }
     particle_sum += static_cast<long long>(x.size());
     if (p.progress && (s + 1) % 500 == 0)
