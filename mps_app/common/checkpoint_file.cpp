@@ -89,13 +89,20 @@ void CheckpointWriter::write(const std::string& path) {
   write_file_atomically(path, out);
 }
 
-CheckpointReader::CheckpointReader(const std::string& path, std::string_view application)
-    : path_(path) {
+std::string read_text_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error("cannot read checkpoint " + path + " (no such file?)");
+  if (!f) throw Error("cannot read " + path + " (no such file?)");
   std::ostringstream s;
   s << f.rdbuf();
-  buf_ = s.str();
+  if (f.bad()) throw Error("reading " + path + " failed");
+  return s.str();
+}
+
+CheckpointReader::CheckpointReader(const std::string& path, std::string_view application)
+    : path_(path) {
+  if (!std::filesystem::is_regular_file(path))
+    throw Error("cannot read checkpoint " + path + " (no such file?)");
+  buf_ = read_text_file(path);
   if (buf_.size() < kMagic.size() + 4 + 8 + 8 || buf_.compare(0, kMagic.size(), kMagic) != 0)
     fail("not a pamg checkpoint (bad magic or too short)");
   end_ = buf_.size() - 8;
@@ -169,6 +176,30 @@ std::string CheckpointReader::get_string(std::string_view tag) {
   pos_ += n;
   header_read_ = false;
   return s;
+}
+
+FileMark mark_file(const std::string& path) {
+  const std::string bytes = read_text_file(path);
+  return {bytes.size(), fnv1a(bytes)};
+}
+
+void restore_file(const std::string& path, const FileMark& mark) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f)
+    throw Error("resume: cannot read " + path + ", the checkpoint needs its first " +
+                std::to_string(mark.bytes) + " bytes (rows would be lost)");
+  std::string head(mark.bytes, '\0');
+  f.read(head.data(), static_cast<std::streamsize>(mark.bytes));
+  if (static_cast<std::uint64_t>(f.gcount()) != mark.bytes)
+    throw Error("resume: " + path + " has " + std::to_string(f.gcount()) +
+                " bytes, the checkpoint needs its first " + std::to_string(mark.bytes) +
+                " bytes (rows would be lost)");
+  f.close();
+  if (fnv1a(head) != mark.checksum)
+    throw Error("resume: the first " + std::to_string(mark.bytes) + " bytes of " + path +
+                " are not the ones the checkpoint was written with (a file of another run or "
+                "scene beside this checkpoint?)");
+  std::filesystem::resize_file(path, mark.bytes);
 }
 
 void CheckpointReader::finish() const {

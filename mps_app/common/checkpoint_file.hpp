@@ -9,6 +9,7 @@
 // written (each prefixed by a tag naming it), and an FNV-1a checksum of all that precedes it.
 // Values are stored as their bytes (the checkpoint is for the machine that wrote it: a resume
 // continues bitwise).
+#include <Eigen/Core>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -33,6 +34,15 @@ class CheckpointWriter {
     put_bytes(tag, v.data(), sizeof(T), v.size());
   }
   void put(std::string_view tag, const std::string& s) { put_bytes(tag, s.data(), 1, s.size()); }
+  // Positions and velocities (Eigen's fixed-size vectors are not trivially copyable): stored
+  // as D doubles each.
+  template <int D>
+  void put_points(std::string_view tag, const std::vector<Eigen::Matrix<double, D, 1>>& v) {
+    std::vector<double> flat(static_cast<std::size_t>(D) * v.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+      for (int k = 0; k < D; ++k) flat[D * i + k] = v[i][k];
+    put(tag, flat);
+  }
 
   // Appends the checksum and writes the file atomically; throws pamg::Error on any I/O error.
   void write(const std::string& path);
@@ -63,6 +73,20 @@ class CheckpointReader {
     return v;
   }
   std::string get_string(std::string_view tag);
+  template <int D>
+  std::vector<Eigen::Matrix<double, D, 1>> get_points(std::string_view tag) {
+    const auto flat = get_vector<double>(tag);
+    if (flat.size() % D != 0)
+      fail("field '" + std::string(tag) + "' holds " + std::to_string(flat.size()) +
+           " doubles, not a whole number of " + std::to_string(D) + "D points");
+    std::vector<Eigen::Matrix<double, D, 1>> v(flat.size() / D);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      for (int k = 0; k < D; ++k) v[i][k] = flat[D * i + k];
+    return v;
+  }
+  const std::string& path() const { return path_; }
+  // A pamg::Error "checkpoint <path>: <what>" (for the applications' own consistency checks).
+  [[noreturn]] void fail(const std::string& what) const;
   // Throws unless every field has been read (a file from another build of the application).
   void finish() const;
 
@@ -70,7 +94,6 @@ class CheckpointReader {
   std::size_t get_count(std::string_view tag, std::size_t elem);
   void get_bytes(std::string_view tag, void* out, std::size_t elem, std::size_t count,
                  bool read_header);
-  [[noreturn]] void fail(const std::string& what) const;
   std::string path_;
   std::string buf_;
   std::size_t pos_ = 0;
@@ -79,7 +102,24 @@ class CheckpointReader {
   bool header_read_ = false;
 };
 
+// The whole file (a scene file kept in a checkpoint); throws pamg::Error naming it.
+std::string read_text_file(const std::string& path);
+
 // Writes text to path atomically (same protocol as CheckpointWriter::write).
 void write_file_atomically(const std::string& path, std::string_view bytes);
+
+// A text output that a run appends to as it goes (front.csv, torque.csv): its length and the
+// checksum of its bytes when a checkpoint was written. A resume cuts the file back to the mark
+// (the rows a killed run wrote after the checkpoint, maybe a torn last line, come again from
+// the resumed steps) and appends to it; a file shorter than the mark, or whose first bytes are
+// not the ones the checkpoint saw (another run's file beside this checkpoint), is refused.
+struct FileMark {
+  std::uint64_t bytes = 0;
+  std::uint64_t checksum = 0;
+};
+// The mark of the file as it is now (flush the stream first). Throws naming the file.
+FileMark mark_file(const std::string& path);
+// Cuts path back to the mark, after checking it; throws pamg::Error naming the file.
+void restore_file(const std::string& path, const FileMark& mark);
 
 }  // namespace pamg::mps

@@ -37,4 +37,10 @@ const char* StopSignals::name(int signal) {
   return buf;
 }
 
+std::string StopSignals::reason(int signal, const std::string& progress,
+                                const std::string& application, const std::string& out) {
+  return std::string("stopped by ") + name(signal) + " after " + progress +
+         (out.empty() ? "" : "; continue with pamg-mps " + application + " --resume " + out);
+}
+
 }  // namespace pamg::mps

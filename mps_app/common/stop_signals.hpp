@@ -3,6 +3,8 @@
 // the process but set a flag that the time loop polls between steps (then it writes a
 // checkpoint and its summary and returns). A second signal of the same kind kills as usual
 // (the handler is one-shot), so a run stuck inside a step can still be interrupted.
+#include <string>
+
 namespace pamg::mps {
 
 class StopSignals {
@@ -16,6 +18,10 @@ class StopSignals {
   static int requested();
   // "SIGINT", "SIGTERM" or "signal N".
   static const char* name(int signal);
+  // The summary's stop_reason: "stopped by SIGTERM after <progress>; continue with pamg-mps
+  // <application> --resume <out>".
+  static std::string reason(int signal, const std::string& progress, const std::string& application,
+                            const std::string& out);
 };
 
 }  // namespace pamg::mps

@@ -8,26 +8,9 @@
 
 namespace pamg::mps::dam_break {
 
-namespace {
-// Eigen's fixed-size vectors are not trivially copyable: stored as flat doubles.
-std::vector<double> flatten(const std::vector<Vec2>& v) {
-  std::vector<double> f(2 * v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    f[2 * i] = v[i].x();
-    f[2 * i + 1] = v[i].y();
-  }
-  return f;
-}
-std::vector<Vec2> unflatten(const std::vector<double>& f) {
-  std::vector<Vec2> v(f.size() / 2);
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = Vec2(f[2 * i], f[2 * i + 1]);
-  return v;
-}
-}  // namespace
-
 void Simulation::save_state(CheckpointWriter& w) const {
-  w.put("position", flatten(set_.position));
-  w.put("velocity", flatten(set_.velocity));
+  w.put_points("position", set_.position);
+  w.put_points("velocity", set_.velocity);
   w.put("pressure", set_.pressure);
   w.put("kind", set_.kind);
   w.put("id", id_);
@@ -46,8 +29,8 @@ void Simulation::save_state(CheckpointWriter& w) const {
 }
 
 void Simulation::load_state(CheckpointReader& r) {
-  auto position = unflatten(r.get_vector<double>("position"));
-  auto velocity = unflatten(r.get_vector<double>("velocity"));
+  auto position = r.get_points<2>("position");
+  auto velocity = r.get_points<2>("velocity");
   auto pressure = r.get_vector<double>("pressure");
   auto kind = r.get_vector<particles::Kind>("kind");
   auto id = r.get_vector<long long>("id");

@@ -73,21 +73,14 @@ class Runner {
     r_.dt_max = c.get<double>("dt_max");
     r_.front = c.get_vector<FrontSample>("front");
     wall_before_ = c.get<double>("wall_seconds");
-    const auto front_bytes = c.get<std::uint64_t>("front_csv_bytes");
+    const auto front_mark = c.get<FileMark>("front_csv");
     c.finish();
     r_.steps = sim_->steps();
     r_.resumed_from_step = sim_->steps();
     if (r_.front.empty()) throw Error("checkpoint: no front samples");
-    // front.csv back to the rows it had at the checkpoint (the rows a killed run wrote after
-    // it, possibly a torn last line, come again from the resumed steps), then appended to.
+    // front.csv back to the rows it had at the checkpoint, then appended to.
     const std::string path = o_.out + "/front.csv";
-    std::error_code ec;
-    const auto size = std::filesystem::file_size(path, ec);
-    if (ec || size < front_bytes)
-      throw Error("resume: " + path + " has " + (ec ? std::string("no data") :
-                  std::to_string(size) + " bytes") + ", the checkpoint needs its first " +
-                  std::to_string(front_bytes) + " bytes (rows would be lost)");
-    std::filesystem::resize_file(path, front_bytes);
+    restore_file(path, front_mark);
     front_.open(path, std::ios::app);
     if (!front_) throw Error("cannot append to " + path);
     if (o_.progress)
@@ -145,7 +138,7 @@ class Runner {
     c.put("dt_max", r_.dt_max);
     c.put("front", r_.front);
     c.put("wall_seconds", wall_before_ + since(t0_));
-    c.put("front_csv_bytes", static_cast<std::uint64_t>(front_.tellp()));
+    c.put("front_csv", mark_file(o_.out + "/front.csv"));
     c.write(checkpoint_path(o_.out));
     // A run resumed from here starts without a PPE hierarchy: this one builds afresh too, so
     // that both continue the same (Scene::reuse carries aggregates only between checkpoints).
@@ -224,9 +217,8 @@ void Runner::loop() {
       write_checkpoint();
       r_.signal = sig;
       r_.stop = StopSignals::name(sig);
-      r_.stop_reason = std::string("stopped by ") + r_.stop + " after step " +
-                       std::to_string(sim_->steps()) + " (t = " + std::to_string(sim_->time()) +
-                       " s)" + (o_.out.empty() ? "" : "; continue with pamg-mps dam-break --resume " + o_.out);
+      r_.stop_reason = StopSignals::reason(sig, "step " + std::to_string(sim_->steps()) + " (t = " +
+                                               std::to_string(sim_->time()) + " s)", kApplication, o_.out);
       std::fprintf(stderr, "dam break: %s\n", r_.stop_reason.c_str());
       return;
     }

@@ -22,6 +22,11 @@
 #include "pamg/particles/lsmps.hpp"
 #include "pamg/particles/mirrors.hpp"
 
+namespace pamg::mps {
+class CheckpointWriter;
+class CheckpointReader;
+}  // namespace pamg::mps
+
 namespace pamg::mps::flow {
 
 template <int D>
@@ -92,6 +97,10 @@ class FlowSolver {
   void set_pressure_outlet(std::vector<std::uint8_t> outlet) { outlet_ = std::move(outlet); }
   // Replaces the particle arrays (after the caller inserted or removed particles).
   void reset_particles(std::vector<Vec<D>> x, std::vector<Vec<D>> u);
+  // Checkpoints (flow/checkpoint.cpp): the state the next step reads; load_state needs a solver
+  // built for the same particle count (pamg::Error naming the file otherwise).
+  void save_state(CheckpointWriter& w) const;
+  void load_state(CheckpointReader& r);
 
  private:
   particles::MirrorWalls<D> mirrors_;

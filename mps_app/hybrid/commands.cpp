@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <memory>
 
+#include "common/checkpoint_file.hpp"
+#include "hybrid/checkpoint.hpp"
 #include "hybrid/run.hpp"
 
 namespace pamg::mps::hybrid {
@@ -20,22 +22,32 @@ struct Options {
   std::string out = "hybrid_out";
   int threads = 0;
   bool quiet = false;
+  int checkpoint_every = 0;
+  std::string resume;
 };
 
-void run_command(const Options& o) {
-  Scene s = o.scene.empty() ? Scene{} : load_scene(o.scene);
-  if (o.pe > 0.0) s.peclet = o.pe;
-  if (o.resolution > 0) s.resolution = o.resolution;
-  if (o.particles_per_width > 0) s.hybrid.particles_per_width = o.particles_per_width;
-  if (o.walkers > 0) s.mc.walkers = o.walkers;
+// 0 done, 128 + signal for a clean stop on SIGINT/SIGTERM (hybrid and mc only).
+int run_command(const Options& o) {
   if (o.threads > 0) omp_set_num_threads(o.threads);
-  s.validate();
-  const Method m = parse_method(o.method);
+  std::unique_ptr<HybridCheckpoints> ck;
+  SceneRecipe recipe{o.scene.empty() ? "" : read_text_file(o.scene), o.scene, o.method, o.pe,
+                     o.resolution, o.particles_per_width, o.walkers};
+  const std::string out = o.resume.empty() ? o.out : o.resume;
+  if (!o.resume.empty()) {
+    ck = HybridCheckpoints::resume(o.resume, o.checkpoint_every, true);
+    recipe = ck->recipe();
+  } else if (const Method m = parse_method(o.method); m == Method::hybrid || m == Method::mc ||
+                                                      o.checkpoint_every > 0) {
+    ck = std::make_unique<HybridCheckpoints>(recipe, out, o.checkpoint_every, true);  // refuses fvm
+  }
+  const Scene s = make_scene(recipe);
+  const Method m = parse_method(recipe.method);
   const ChannelGrid grid(s.channel, s.resolution);
   if (!o.quiet)
-    std::fprintf(stderr, "hybrid: flow on %d fluid cells (%d per width), Re = %g\n",
-                 grid.fluid_cells(), s.resolution, s.flow.reynolds);
-  const FlowField flow = solve_flow(grid, s.flow, !o.quiet);
+    std::fprintf(stderr, "hybrid: flow on %d fluid cells (%d per width), Re = %g%s\n",
+                 grid.fluid_cells(), s.resolution, s.flow.reynolds,
+                 ck && ck->resuming() ? " (stored in the checkpoint)" : "");
+  const FlowField flow = ck && ck->resuming() ? ck->stored_flow(grid) : solve_flow(grid, s.flow, !o.quiet);
   const auto& fr = flow.report;
   if (!o.quiet)
     std::fprintf(stderr,
@@ -43,13 +55,25 @@ void run_command(const Options& o) {
                  "max cell imbalance %.1e\n",
                  fr.outer_iterations, fr.seconds, fr.momentum_u.iterations,
                  fr.momentum_v.iterations, fr.pressure.iterations, fr.max_imbalance);
-  const CaseResult r = run_case(s, m, flow, !o.quiet);
-  write_case(o.out, s, flow, r);
+  if (ck) ck->set_flow(flow);
+  CaseResult r;
+  try {
+    r = run_case(s, m, flow, !o.quiet, ck.get());
+  } catch (const StoppedBySignal& stop) {
+    ck->write_stopped_summary(stop.signal);
+    std::printf("%s stopped by %s; wrote %s/checkpoint.bin and %s/summary.json\n",
+                to_string(m).c_str(), StopSignals::name(stop.signal), out.c_str(), out.c_str());
+    return 128 + stop.signal;
+  }
+  if (ck) r.seconds += ck->seconds_before();
+  write_case(out, s, flow, r);
+  if (ck) ck->annotate_summary();
   std::printf("%s Pe = %g: M = %.5f +- %.5f, I = %.5f, %.2f s, %lld %s; wrote %s/summary.json\n",
               to_string(m).c_str(), r.pe, r.measures.mixing_index, r.measures.mixing_index_error,
               r.measures.segregation, r.seconds, r.particles_or_cells,
               m == Method::mc ? "walkers" : m == Method::hybrid ? "particles" : "cells",
-              o.out.c_str());
+              out.c_str());
+  return 0;
 }
 }  // namespace
 
@@ -60,22 +84,39 @@ void add_command(CLI::App& app) {
       "Mixing of two streams in a serpentine channel at Re = 1: the steady flow by finite volumes\n"
       "(SIMPLEC), the concentration by the hybrid particle method, upwind (fvm) or TVD (fvm2)\n"
       "finite volumes, or a Monte Carlo random walk (mc). Writes summary.json,\n"
-      "outlet_profile.csv and field.csv.");
-  sub->add_option("--pe", o->pe, "Peclet number U w / D (default: the scene's, 1e4)")
+      "outlet_profile.csv and field.csv. hybrid and mc march (time steps, walkers): SIGINT/SIGTERM\n"
+      "stop them with a checkpoint (exit status 128 + signal) and --resume DIR continues; fvm and\n"
+      "fvm2 are steady solves without checkpoints.");
+  auto* pe_opt = sub->add_option("--pe", o->pe, "Peclet number U w / D (default: the scene's, 1e4)")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--method", o->method, "hybrid, fvm, fvm2 or mc")->capture_default_str();
-  sub->add_option("--scene", o->scene, "TOML scene file (default: as scenes/hybrid.toml)")
+  auto* method_opt = sub->add_option("--method", o->method, "hybrid, fvm, fvm2 or mc")->capture_default_str();
+  auto* scene_opt = sub->add_option("--scene", o->scene, "TOML scene file (default: as scenes/hybrid.toml)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--resolution", o->resolution, "Grid cells per channel width (flow and fvm)")
+  auto* resolution_opt = sub->add_option("--resolution", o->resolution, "Grid cells per channel width (flow and fvm)")
       ->check(CLI::Range(2, 1024));
-  sub->add_option("--particles-per-width", o->particles_per_width,
+  auto* ppw_opt = sub->add_option("--particles-per-width", o->particles_per_width,
                   "Hybrid particle spacing l0 = w / N")->check(CLI::Range(4, 2000));
-  sub->add_option("--walkers", o->walkers, "Monte Carlo walkers")->check(CLI::Range(100LL, 1000000000LL));
-  sub->add_option("--out", o->out, "Output directory")->capture_default_str();
+  auto* walkers_opt = sub->add_option("--walkers", o->walkers, "Monte Carlo walkers")->check(CLI::Range(100LL, 1000000000LL));
+  auto* out_opt = sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS)")
       ->check(CLI::PositiveNumber);
   sub->add_flag("-q,--quiet", o->quiet, "No progress output");
-  sub->callback([o] { run_command(*o); });
+  sub->add_option("--checkpoint-every", o->checkpoint_every,
+                  "Write OUT/checkpoint.bin every K steps (hybrid) or K walkers (mc), atomically; "
+                  "0: only at the end and on SIGINT/SIGTERM. fvm and fvm2 are steady solves: "
+                  "refused")
+      ->check(CLI::NonNegativeNumber);
+  auto* resume_opt = sub->add_option(
+      "--resume", o->resume,
+      "Continue the hybrid or mc run in this output directory from its checkpoint (the scene, "
+      "method and flow are the checkpoint's; bitwise the uninterrupted run at the same thread "
+      "count)")->check(CLI::ExistingDirectory);
+  for (auto* opt : {pe_opt, method_opt, scene_opt, resolution_opt, ppw_opt, walkers_opt, out_opt})
+    resume_opt->excludes(opt);
+  sub->callback([o] {
+    const int rc = run_command(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
 }
 
 }  // namespace pamg::mps::hybrid

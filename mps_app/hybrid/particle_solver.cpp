@@ -6,6 +6,7 @@
 
 #include "common/resources.hpp"
 #include "flow/memory.hpp"
+#include "hybrid/checkpoint.hpp"
 #include "hybrid/random_walk.hpp"
 #include "pamg/error.hpp"
 #include "pamg/particles/neighbors.hpp"
@@ -35,7 +36,7 @@ double unmixed_concentration(const FlowField& flow, const Vec2& start) {
   return 0.5;
 }
 
-HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p) {
+HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p, HybridCheckpoints* ck) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto& hy = p.hybrid;
   const auto& g = *flow.grid;
@@ -74,7 +75,7 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p) {
     require_memory(bytes, "the hybrid with up to " + std::to_string(lattice) + " particles (" +
                               memory.detail + ")");
   }
-  for (int m = 0; m < nyl; ++m)
+  for (int m = 0; m < nyl && !(ck && ck->resuming()); ++m)  // a resume reads its particles
     for (int k = 0; k < nxl; ++k) {
       const Vec2 q((k + 0.5) * l0 - buffer, (m + 0.5) * l0);
       const bool in = (q[0] < 0.0 || q[0] >= L) ? q[1] < w : g.fluid_at(q[0], q[1]);
@@ -111,7 +112,9 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p) {
       ++res.wall_corrections;
     }
   };
-  for (long long s = 0; s < steps; ++s) {
+  // Checkpoints (hybrid/checkpoint.hpp): a resumed run restores these and continues.
+  const HybridLoop loop{x, c, newest, samples, slab, particle_sum, res.wall_corrections, dstats, dt};
+  for (long long s = ck ? ck->begin(loop) : 0; s < steps; ++s) {
     const double t = (s + 1) * dt;
     x_old = x;
     heun_step(x, dt, vel, move);
@@ -176,6 +179,7 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p) {
     if (p.progress && (s + 1) % 500 == 0)
       std::fprintf(stderr, "  hybrid step %lld/%lld: %zu particles, %zu samples\n", s + 1, steps,
                    x.size(), samples.y.size());
+    if (ck) ck->after_step(s + 1, steps, loop);  // may throw StoppedBySignal
   }
   res.implicit = dstats.implicit;
   res.solves = dstats.solves;

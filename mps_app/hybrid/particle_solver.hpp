@@ -41,7 +41,11 @@ struct HybridResult {
   std::vector<std::array<double, 3>> field;  // the particles at the end (x, y, c)
 };
 
-HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p);
+class HybridCheckpoints;  // hybrid/checkpoint.hpp
+
+// checkpoints (optional): resumes the loop, writes checkpoints, stops on a signal.
+HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p,
+                        HybridCheckpoints* checkpoints = nullptr);
 
 // The inlet concentration of the streamline through `start` (traced back to x = 0).
 double unmixed_concentration(const FlowField& flow, const Vec2& start);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "hybrid/checkpoint.hpp"
 #include "pamg/error.hpp"
 
 namespace pamg::mps::hybrid {
@@ -69,7 +70,7 @@ void reflect_move(const ChannelGrid& g, double& x, double& y, double dx, double 
   y = ny;
 }
 
-RandomWalkResult run_random_walk(const FlowField& flow, const RandomWalkParams& p) {
+RandomWalkResult run_random_walk(const FlowField& flow, const RandomWalkParams& p, HybridCheckpoints* ck) {
   if (!(p.peclet > 0.0 && std::isfinite(p.peclet))) throw Error("hybrid mc: peclet must be positive");
   if (p.walkers < p.batches || p.batches < 1) throw Error("hybrid mc: walkers must be >= batches >= 1");
   if (!(p.courant > 0.0 && p.courant <= 0.5)) throw Error("hybrid mc: courant must be in (0, 0.5]");
@@ -94,11 +95,15 @@ RandomWalkResult run_random_walk(const FlowField& flow, const RandomWalkParams& 
   long long steps = 0, lost = 0;
   const std::size_t ncell = static_cast<std::size_t>(g.nx()) * g.ny();
   std::vector<double> visits(ncell, 0.0), visits_c(ncell, 0.0);
+  const WalkLoop loop{ys, cs, visits, visits_c, steps, lost};  // hybrid/checkpoint.hpp
+  const long long block = ck ? ck->walker_block() : p.walkers;
+  for (long long k0 = ck ? ck->begin(loop, p.walkers) : 0; k0 < p.walkers; k0 += block) {
+  const long long k1 = std::min(p.walkers, k0 + block);
 #pragma omp parallel reduction(+ : steps, lost)
   {
   std::vector<double> my_visits(ncell, 0.0), my_c(ncell, 0.0);
 #pragma omp for schedule(dynamic, 256)
-  for (long long k = 0; k < p.walkers; ++k) {
+  for (long long k = k0; k < k1; ++k) {
     WalkerRng rng(p.seed, static_cast<std::uint64_t>(k));
     const double pick = rng.uniform() * cdf.back();
     const int row = static_cast<int>(std::lower_bound(cdf.begin(), cdf.end(), pick) - cdf.begin());
@@ -137,6 +142,8 @@ RandomWalkResult run_random_walk(const FlowField& flow, const RandomWalkParams& 
     visits[q] += my_visits[q];
     visits_c[q] += my_c[q];
   }
+  }
+  if (ck) ck->after_walkers(k1, p.walkers, loop);  // may throw StoppedBySignal
   }
   res.field.assign(ncell, std::nan(""));
   for (std::size_t q = 0; q < ncell; ++q)

@@ -48,7 +48,12 @@ struct RandomWalkResult {
   std::vector<double> field;
 };
 
-RandomWalkResult run_random_walk(const FlowField& flow, const RandomWalkParams& p);
+class HybridCheckpoints;  // hybrid/checkpoint.hpp
+
+// checkpoints (optional): the walkers go in blocks between which it checkpoints and stops on a
+// signal (the result does not depend on the blocks: per-walker streams, integer visit counts).
+RandomWalkResult run_random_walk(const FlowField& flow, const RandomWalkParams& p,
+                                 HybridCheckpoints* checkpoints = nullptr);
 
 // A counter-based generator (splitmix64) with Box-Muller normals: every walker has its own
 // stream from (seed, walker), so results do not depend on the thread count.

@@ -21,7 +21,8 @@ void cell_field(const ChannelGrid& g, const std::vector<double>& c, CaseResult& 
 }
 }  // namespace
 
-CaseResult run_case(const Scene& s, Method m, const FlowField& flow, bool progress) {
+CaseResult run_case(const Scene& s, Method m, const FlowField& flow, bool progress,
+                    HybridCheckpoints* ck) {
   const auto& g = *flow.grid;
   const double w = g.params().width;
   CaseResult r;
@@ -46,7 +47,7 @@ CaseResult run_case(const Scene& s, Method m, const FlowField& flow, bool progre
     RandomWalkParams p = s.mc;
     p.peclet = s.peclet;
     p.bins = s.outlet_bins;
-    const auto res = run_random_walk(flow, p);
+    const auto res = run_random_walk(flow, p, ck);
     r.outlet = res.outlet;
     r.measures = res.measures;
     r.seconds = res.seconds;
@@ -61,7 +62,7 @@ CaseResult run_case(const Scene& s, Method m, const FlowField& flow, bool progre
     p.peclet = s.peclet;
     p.bins = s.outlet_bins;
     p.progress = progress;
-    const auto res = run_hybrid(flow, p);
+    const auto res = run_hybrid(flow, p, ck);
     r.outlet = res.outlet;
     r.measures = res.measures;
     r.seconds = res.seconds;

@@ -21,7 +21,10 @@ struct CaseResult {
   std::vector<std::array<double, 3>> field;             // x, y, c for the picture
 };
 
-CaseResult run_case(const Scene& s, Method m, const FlowField& flow, bool progress = false);
+class HybridCheckpoints;  // hybrid/checkpoint.hpp: for the methods that march (hybrid, mc)
+
+CaseResult run_case(const Scene& s, Method m, const FlowField& flow, bool progress = false,
+                    HybridCheckpoints* checkpoints = nullptr);
 
 // Writes summary.json (with the flow's report), outlet_profile.csv and field.csv into dir
 // (created). Throws pamg::Error when it cannot.

@@ -4,6 +4,8 @@
 
 #include <memory>
 
+#include "common/checkpoint_file.hpp"
+#include "tank/checkpoint.hpp"
 #include "tank/run.hpp"
 
 namespace pamg::mps::tank {
@@ -15,7 +17,26 @@ struct Options {
   double revolutions = 0.0;
   std::string out = "tank_out";
   int threads = 0;
+  bool quiet = false;
+  bool no_plot = false;
+  int checkpoint_every = 0;
+  std::string resume;
 };
+
+// 0 done (steady or the scene's revolutions), 128 + signal for a clean stop on SIGINT/SIGTERM.
+int run_command(const Options& o) {
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  std::unique_ptr<TankCheckpoints> ck;
+  if (!o.resume.empty()) {
+    ck = TankCheckpoints::resume(o.resume, o.checkpoint_every, true);
+  } else {
+    SceneRecipe r{o.scene.empty() ? "" : read_text_file(o.scene), o.scene, o.particles, o.revolutions};
+    ck = std::make_unique<TankCheckpoints>(std::move(r), o.out, o.checkpoint_every, true);
+  }
+  RunOptions ro{ck->out(), !o.quiet, !o.no_plot, ck.get()};
+  run(make_scene(ck->recipe()), ro);
+  return ck->signal() ? 128 + ck->signal() : 0;
+}
 }  // namespace
 
 void add_command(CLI::App& app) {
@@ -25,22 +46,33 @@ void add_command(CLI::App& app) {
       "3D stirred tank: a six-blade Rushton turbine in a baffled tank at Re = 1 (mirror walls on\n"
       "convex polygons, implicit viscosity and pressure projection through the library) until the\n"
       "torque is steady; torque, power and Np = P / (rho N^3 D^5) against Np Re = Kp ~ 70.\n"
-      "Writes torque.csv, summary.json, VTU frames and charts under --out.");
-  sub->add_option("--scene", o->scene, "TOML scene file (default: the built-in defaults, as in scenes/tank.toml)")
+      "Writes torque.csv, summary.json, VTU frames and charts under --out.\n"
+      "SIGINT/SIGTERM stop after the current step with a checkpoint (exit status 128 + signal);\n"
+      "--resume DIR continues a stopped or killed run from DIR/checkpoint.bin.");
+  auto* scene_opt = sub->add_option("--scene", o->scene, "TOML scene file (default: the built-in defaults, as in scenes/tank.toml)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--particles", o->particles, "Liquid particles (about; sets l0)")
+  auto* particles_opt = sub->add_option("--particles", o->particles, "Liquid particles (about; sets l0)")
       ->check(CLI::Range(1000, 50'000'000));
-  sub->add_option("--revolutions", o->revolutions, "At most this many revolutions (stops earlier when steady)")
+  auto* revolutions_opt = sub->add_option("--revolutions", o->revolutions, "At most this many revolutions (stops earlier when steady)")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--out", o->out, "Output directory")->capture_default_str();
+  auto* out_opt = sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS)")->check(CLI::PositiveNumber);
+  sub->add_flag("-q,--quiet", o->quiet, "No progress output");
+  sub->add_flag("--no-plot", o->no_plot, "Do not draw the charts");
+  sub->add_option("--checkpoint-every", o->checkpoint_every,
+                  "Write OUT/checkpoint.bin every K steps (atomically; 0: only at the end and on "
+                  "SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  auto* resume_opt = sub->add_option(
+      "--resume", o->resume,
+      "Continue the run in this output directory from its checkpoint (the scene is the "
+      "checkpoint's; torque.csv is appended to; bitwise the uninterrupted run at the same "
+      "thread count)")->check(CLI::ExistingDirectory);
+  // A resumed run is the checkpoint's scene and directory: nothing that would change them.
+  for (auto* opt : {scene_opt, particles_opt, revolutions_opt, out_opt}) resume_opt->excludes(opt);
   sub->callback([o] {
-    Scene s = o->scene.empty() ? Scene{} : load_scene(o->scene);
-    if (o->particles > 0) s.particles = o->particles;
-    if (o->revolutions > 0.0) s.revolutions = o->revolutions;
-    if (o->threads > 0) omp_set_num_threads(o->threads);
-    s.validate();  // the command line can push a value out of range too
-    run(s, {o->out, true});
+    const int rc = run_command(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }
 

@@ -11,6 +11,7 @@
 
 #include "pamg/error.hpp"
 #include "pamg/particles/output.hpp"
+#include "tank/checkpoint.hpp"
 
 namespace pamg::mps::tank {
 
@@ -22,17 +23,23 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const RunOptions& o) {
   if (!step) throw Error("tank: drive needs a flow step");
   std::filesystem::create_directories(o.out);
-  std::ofstream csv(o.out + "/torque.csv");
-  if (!csv) throw Error("tank: cannot write '" + o.out + "/torque.csv'");
-  csv.precision(10);
-  csv << "t,revolutions,torque,pressure,viscous,Np\n";
+  std::ofstream csv;
   SteadyTorque steady(s.steady_tolerance);
   DriveResult r;
   double pressure_seconds = 0.0, viscous_seconds = 0.0, step_seconds = 0.0;
   long pressure_iterations = 0, viscous_iterations = 0;
+  // Checkpoints (tank/checkpoint.hpp): a resumed run restores these and appends to torque.csv.
+  const DriveLoop loop{steady, r, pressure_seconds, viscous_seconds, step_seconds, pressure_iterations, viscous_iterations};
+  const long first = o.checkpoints ? o.checkpoints->begin(st, loop, csv) : 1;
+  if (!csv.is_open()) {
+    csv.open(o.out + "/torque.csv");
+    if (!csv) throw Error("tank: cannot write '" + o.out + "/torque.csv'");
+    csv << "t,revolutions,torque,pressure,viscous,Np\n";
+  }
+  csv.precision(10);
   const auto t_run = Clock::now();
   const long max_steps = static_cast<long>(std::ceil(s.revolutions * st.steps_per_revolution - 1e-9));
-  for (long n = 1; n <= max_steps; ++n) {
+  for (long n = first; n <= max_steps; ++n) {
     const auto t0 = Clock::now();
     st.geometry.advance(st.dt);
     const StepReport rep = step(st, st.dt);
@@ -65,15 +72,18 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
       std::fprintf(stderr, "tank: revolution %.2f  torque %.5g N m (pressure %.3g, viscous %.3g)  Np %.4g  "
                    "change/rev %.3g  step %.3g s\n", rev, tq.drive, tq.drive_pressure, tq.drive_viscous,
                    tq.power_number, steady.change(), t_step);
+    const bool stop = o.checkpoints && o.checkpoints->after_step(n, rev, tq.drive, st, loop);
     if (steady.steady()) {
       r.steady = true;
       break;
     }
+    if (stop) break;  // a signal: the checkpoint is written
   }
   r.seconds = since(t_run);
+  if (o.checkpoints) o.checkpoints->end(st, loop);
   const double steps = static_cast<double>(std::max(1L, r.steps));
   const double share_base = step_seconds > 0.0 ? step_seconds : 1.0;
-  const nlohmann::ordered_json j = {
+  nlohmann::ordered_json j = {
       {"particles", st.position.size()},
       {"polygons", st.geometry.walls.size()},
       {"reynolds", s.reynolds},
@@ -93,6 +103,7 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
       {"spacing", st.spacing},
       {"dt", st.dt},
       {"threads", omp_get_max_threads()}};
+  if (o.checkpoints) o.checkpoints->annotate(j, r);
   std::ofstream(o.out + "/summary.json") << j.dump(2) << "\n";
   // The last field, for the pictures (scripts/plot_tank.py) and restarts.
   pp::ParticleSet<3> last;

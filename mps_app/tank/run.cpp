@@ -14,6 +14,7 @@
 #include "common/run_script.hpp"
 #include "flow/memory.hpp"
 #include "flow/projection.hpp"
+#include "tank/checkpoint.hpp"
 #include "tank/driver.hpp"
 
 namespace pamg::mps::tank {
@@ -101,6 +102,7 @@ void run(const Scene& s, const RunOptions& o) {
                  s.kinematic_viscosity(), st.dt, st.steps_per_revolution, s.revolutions, s.pressure_solver.c_str());
 
   long repaired = 0, degenerate = 0;
+  if (o.checkpoints) o.checkpoints->attach(solver, repaired, degenerate);
   const FlowStep step = [&](TankState& state, double) {
     solver.walls_moved();
     const auto info = solver.step();

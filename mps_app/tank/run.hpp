@@ -43,10 +43,14 @@ struct ImpellerTorque {
 };
 ImpellerTorque impeller_torque(const Scene& s, const TankState& state);
 
+class TankCheckpoints;  // tank/checkpoint.hpp
+
 struct RunOptions {
   std::string out = "tank_out";
   bool progress = true;
   bool plot = true;  // draw the charts with scripts/plot_tank.py at the end
+  // Checkpoints, signal stops and resume (tank/checkpoint.hpp); none when null.
+  TankCheckpoints* checkpoints = nullptr;
 };
 
 // Writes tank.obj and tank_walls.vtu under out, runs the flow until the torque is steady or the
