@@ -83,6 +83,14 @@ void CheckpointWriter::put_bytes(std::string_view tag, const void* data, std::si
   buf_.append(static_cast<const char*>(data), elem * count);
 }
 
+void CheckpointWriter::put_raw(std::string_view tag, std::size_t elem, std::size_t count,
+                               std::string_view bytes) {
+  if (bytes.size() != elem * count)
+    throw Error("checkpoint field '" + std::string(tag) + "': " + std::to_string(bytes.size()) +
+                " bytes for " + std::to_string(count) + " elements of " + std::to_string(elem));
+  put_bytes(tag, bytes.data(), elem, count);
+}
+
 void CheckpointWriter::write(const std::string& path) {
   std::string out = buf_;
   append_u64(out, fnv1a(buf_));
@@ -200,6 +208,28 @@ void restore_file(const std::string& path, const FileMark& mark) {
                 " are not the ones the checkpoint was written with (a file of another run or "
                 "scene beside this checkpoint?)");
   std::filesystem::resize_file(path, mark.bytes);
+}
+
+std::vector<CheckpointReader::Field> CheckpointReader::all_fields() {
+  std::vector<Field> out;
+  while (pos_ < end_) {
+    if (end_ - pos_ < 8) fail("truncated field header");
+    std::uint64_t len;
+    std::memcpy(&len, buf_.data() + pos_, 8);
+    if (len > end_ - pos_ - 8) fail("truncated tag");
+    Field f;
+    f.tag.assign(buf_.data() + pos_ + 8, len);
+    if (end_ - pos_ - 8 - len < 8) fail("truncated element size of '" + f.tag + "'");
+    std::uint64_t elem;
+    std::memcpy(&elem, buf_.data() + pos_ + 8 + len, 8);
+    f.elem = elem;
+    f.count = get_count(f.tag, f.elem);
+    f.bytes.assign(buf_.data() + pos_, f.elem * f.count);
+    pos_ += f.elem * f.count;
+    header_read_ = false;
+    out.push_back(std::move(f));
+  }
+  return out;
 }
 
 void CheckpointReader::finish() const {

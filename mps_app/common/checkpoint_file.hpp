@@ -44,6 +44,10 @@ class CheckpointWriter {
     put(tag, flat);
   }
 
+  // A field as all_fields() gives it (element size, count, bytes): for tools and tests that
+  // copy or edit a checkpoint.
+  void put_raw(std::string_view tag, std::size_t elem, std::size_t count, std::string_view bytes);
+
   // Appends the checksum and writes the file atomically; throws pamg::Error on any I/O error.
   void write(const std::string& path);
 
@@ -87,6 +91,14 @@ class CheckpointReader {
   const std::string& path() const { return path_; }
   // A pamg::Error "checkpoint <path>: <what>" (for the applications' own consistency checks).
   [[noreturn]] void fail(const std::string& what) const;
+  // Every field not read yet, in order: the checkpoint's whole content for tools and tests
+  // (compare two checkpoints field by field, edit one).
+  struct Field {
+    std::string tag;
+    std::size_t elem = 0, count = 0;
+    std::string bytes;
+  };
+  std::vector<Field> all_fields();
   // Throws unless every field has been read (a file from another build of the application).
   void finish() const;
 

@@ -3,6 +3,8 @@
 # The checkpoint, resume, signal and memory-limit tests are their own executable, so that the
 # sanitizer stage (scripts/sanitize.sh) builds just them and not the 13 other test files.
 set(_reliability ${CMAKE_CURRENT_SOURCE_DIR}/test_dam_break_resume.cpp
+                 ${CMAKE_CURRENT_SOURCE_DIR}/test_tank_resume.cpp
+                 ${CMAKE_CURRENT_SOURCE_DIR}/test_hybrid_resume.cpp
                  ${CMAKE_CURRENT_SOURCE_DIR}/test_dam_break_memory.cpp)
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(REMOVE_ITEM _tests ${_reliability})

@@ -2,55 +2,24 @@
 // field checked, a run killed with SIGKILL and resumed that ends bitwise where an uninterrupted
 // run ends (1 thread), with the same front.csv byte for byte, and SIGINT/SIGTERM stops that
 // write a checkpoint and a summary saying why. The runs go through the pamg-mps binary.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "common/checkpoint_file.hpp"
 #include "dam_break/run.hpp"
 #include "pamg/error.hpp"
-
-extern char** environ;
+#include "resume_helpers.hpp"
 
 namespace db = pamg::mps::dam_break;
 namespace fs = std::filesystem;
 using pamg::mps::CheckpointReader;
 using pamg::mps::CheckpointWriter;
+using namespace resume_test;
 
 namespace {
-
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("pamg_resume_" + std::to_string(getpid())) / name;
-  fs::remove_all(p);
-  fs::create_directories(p.parent_path());
-  return p;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-long count_lines(const fs::path& p) {
-  const std::string s = slurp(p);
-  return static_cast<long>(std::count(s.begin(), s.end(), '\n'));
-}
 
 // The run of every test here: 1250 fluid particles to t = 0.06 s (about 120 steps), 1 thread,
 // a checkpoint every 7 steps (most of them between the reorderings every 20 steps, where the
@@ -60,45 +29,12 @@ std::vector<std::string> run_args(const fs::path& out) {
           "--no-plot", "--checkpoint-every", "7", "--out", out.string()};
 }
 
-pid_t spawn(const std::vector<std::string>& args) {
-  std::vector<std::string> all = {PAMG_MPS_EXE};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error(std::string("posix_spawn: ") + std::strerror(rc));
-  return pid;
-}
-
-int wait_status(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return status;
-}
-
-int run_to_end(const std::vector<std::string>& args) {
-  const int st = wait_status(spawn(args));
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
 // Waits until front.csv has at least `rows` data rows and a checkpoint exists (or 60 s).
 bool wait_for(const fs::path& out, long rows, pid_t pid) {
-  const auto t0 = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
-    if (fs::exists(out / "checkpoint.bin") && fs::exists(out / "front.csv") &&
-        count_lines(out / "front.csv") > rows)
-      return true;
-    int st;
-    if (waitpid(pid, &st, WNOHANG) == pid) return false;  // ended before we could stop it
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return false;
+  return wait_until(pid, [&] {
+    return fs::exists(out / "checkpoint.bin") && fs::exists(out / "front.csv") &&
+           count_lines(out / "front.csv") > rows;
+  });
 }
 
 // The simulation state stored in a checkpoint.
@@ -122,8 +58,6 @@ State read_state(const fs::path& path) {
   s.t = sim.time();
   return s;
 }
-
-nlohmann::json summary(const fs::path& out) { return nlohmann::json::parse(slurp(out / "summary.json")); }
 
 // The uninterrupted run, once for the whole file.
 const fs::path& reference_run() {
@@ -173,14 +107,6 @@ TEST(Checkpoint, RoundTripAndEveryCorruptionIsAnError) {
     EXPECT_EQ(r.get_string("s"), "a scene");
     r.finish();
   }
-  auto error_of = [&](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const pamg::Error& e) {
-      return e.what();
-    }
-    return "no error";
-  };
   // Another application's file, a field read under the wrong name, fields left unread.
   EXPECT_NE(error_of([&] { CheckpointReader(path, "other"); }).find("test-app"), std::string::npos);
   EXPECT_NE(error_of([&] { CheckpointReader r(path, "test-app"); r.get<long long>("m"); })

@@ -1,0 +1,163 @@
+// The stirred tank survives being stopped (issue 13): a run killed with SIGKILL and resumed
+// ends bitwise where an uninterrupted run ends (1 thread: every checkpoint field but the
+// wall-clock times, torque.csv and liquid_final.csv byte for byte), SIGTERM stops it cleanly
+// with a checkpoint and a summary that says why, and a bad --resume is a clear error naming
+// the file. The runs go through the pamg-mps binary, at 1000 particles for 5 steps.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "resume_helpers.hpp"
+#include "tank/driver.hpp"
+
+namespace fs = std::filesystem;
+using namespace resume_test;
+
+namespace {
+
+// About 1000 liquid particles, 23 steps per revolution: 0.2 revolutions are 5 steps, a
+// checkpoint after steps 2 and 4.
+std::vector<std::string> run_args(const fs::path& out) {
+  return {"tank", "--particles", "1000", "--revolutions", "0.2", "--threads", "1", "--quiet",
+          "--no-plot", "--checkpoint-every", "2", "--out", out.string()};
+}
+
+std::vector<std::string> resume_args(const fs::path& out) {
+  return {"tank", "--resume", out.string(), "--threads", "1", "--quiet", "--no-plot",
+          "--checkpoint-every", "2"};
+}
+
+// Wall-clock times: the only fields a resumed run may differ in.
+const std::set<std::string> kTimes = {"result", "pressure_seconds", "viscous_seconds",
+                                      "step_seconds", "wall_seconds"};
+
+const fs::path& reference_run() {
+  static const fs::path out = [] {
+    const fs::path o = scratch("tank_reference");
+    EXPECT_EQ(run_to_end(run_args(o)), 0);
+    return o;
+  }();
+  return out;
+}
+
+long checkpoint_step(const fs::path& out) {
+  return field_as<long>(checkpoint_fields(out / "checkpoint.bin", "tank"), "step");
+}
+
+void expect_same_as_reference(const fs::path& out) {
+  const fs::path& ref = reference_run();
+  EXPECT_EQ(slurp(ref / "torque.csv"), slurp(out / "torque.csv"))
+      << "torque.csv differs: " << count_lines(ref / "torque.csv") << " lines vs "
+      << count_lines(out / "torque.csv");
+  EXPECT_EQ(slurp(ref / "liquid_final.csv"), slurp(out / "liquid_final.csv"));
+  expect_same_checkpoint(ref / "checkpoint.bin", out / "checkpoint.bin", "tank", kTimes);
+  // The run's totals but its times.
+  const auto a = field_as<pamg::mps::tank::DriveResult>(checkpoint_fields(ref / "checkpoint.bin", "tank"), "result");
+  const auto b = field_as<pamg::mps::tank::DriveResult>(checkpoint_fields(out / "checkpoint.bin", "tank"), "result");
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.revolutions, b.revolutions);
+  EXPECT_EQ(a.torque, b.torque);
+  EXPECT_EQ(a.power_number, b.power_number);
+  const auto js = summary(out), jr = summary(ref);
+  EXPECT_EQ(js["stop"], "completed");
+  EXPECT_EQ(js["completed"], true);
+  for (const char* key : {"steps", "torque", "power_number", "pressure_iterations", "viscous_iterations"})
+    EXPECT_EQ(js[key], jr[key]) << key;
+}
+
+}  // namespace
+
+TEST(TankResume, KilledWithSigkillAndResumedMatchesTheUninterruptedRunBitwise) {
+  const fs::path& ref = reference_run();
+  const long lines = count_lines(ref / "torque.csv");
+  ASSERT_EQ(lines, 6);  // the header and 5 steps
+  const fs::path out = scratch("tank_killed");
+  const pid_t pid = spawn(run_args(out), out.string() + ".err");
+  // After step 3: the checkpoint of step 2 and a row after it (it must not come twice).
+  ASSERT_TRUE(wait_until(pid, [&] {
+    return fs::exists(out / "checkpoint.bin") && count_lines(out / "torque.csv") >= 4;
+  })) << "the run ended before it could be killed";
+  const int st = stop(pid, SIGKILL);
+  ASSERT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == SIGKILL);
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  const long at = checkpoint_step(out);
+  EXPECT_GE(at, 2);
+  EXPECT_LT(count_lines(out / "torque.csv"), lines);
+  ASSERT_EQ(run_to_end(resume_args(out), out.string() + ".err"), 0) << slurp(out.string() + ".err");
+  expect_same_as_reference(out);
+  EXPECT_EQ(summary(out)["resumed_from_step"], at);
+}
+
+TEST(TankResume, SigtermStopsWithACheckpointAndASummaryAndResumesToTheSameEnd) {
+  reference_run();
+  const fs::path out = scratch("tank_sigterm");
+  const pid_t pid = spawn(run_args(out), out.string() + ".err");
+  ASSERT_TRUE(wait_until(pid, [&] { return count_lines(out / "torque.csv") >= 2; }))
+      << "the run ended before it could be stopped";
+  const int st = stop(pid, SIGTERM);
+  ASSERT_TRUE(WIFEXITED(st)) << "killed instead of stopping cleanly";
+  EXPECT_EQ(WEXITSTATUS(st), 128 + SIGTERM);
+  const auto js = summary(out);
+  EXPECT_EQ(js["stop"], "SIGTERM");
+  EXPECT_EQ(js["completed"], false);
+  EXPECT_NE(js["stop_reason"].get<std::string>().find("--resume " + out.string()), std::string::npos)
+      << js["stop_reason"];
+  // The checkpoint is the state the run stopped in (not the last periodic one).
+  EXPECT_EQ(checkpoint_step(out), js["steps"].get<long>());
+  EXPECT_EQ(count_lines(out / "torque.csv"), 1 + js["steps"].get<long>());
+  ASSERT_EQ(run_to_end(resume_args(out), out.string() + ".err"), 0) << slurp(out.string() + ".err");
+  expect_same_as_reference(out);
+}
+
+TEST(TankResume, BadCheckpointsAreClearErrorsNamingTheFile) {
+  const fs::path& ref = reference_run();
+  auto resume_error = [](const fs::path& dir) {
+    const auto r = run_capture(resume_args(dir), dir.string() + ".err");
+    EXPECT_EQ(r.status, 1) << r.err;  // an error, not a crash
+    return r.err;
+  };
+  auto copy_of_reference = [&](const std::string& name) {
+    const fs::path d = scratch(name);
+    fs::copy(ref, d, fs::copy_options::recursive);
+    return d;
+  };
+  // No checkpoint.
+  const fs::path empty = scratch("tank_empty");
+  fs::create_directories(empty);
+  EXPECT_NE(resume_error(empty).find((empty / "checkpoint.bin").string()), std::string::npos);
+  // Another application's checkpoint.
+  const fs::path foreign = copy_of_reference("tank_foreign");
+  pamg::mps::CheckpointWriter("dam-break").write((foreign / "checkpoint.bin").string());
+  EXPECT_NE(resume_error(foreign).find("written by 'dam-break', not by 'tank'"), std::string::npos);
+  // Truncated, and one flipped byte.
+  const std::string good = slurp(ref / "checkpoint.bin");
+  const fs::path cut = copy_of_reference("tank_truncated");
+  std::ofstream(cut / "checkpoint.bin", std::ios::binary | std::ios::trunc) << good.substr(0, good.size() / 2);
+  std::string e = resume_error(cut);
+  EXPECT_NE(e.find((cut / "checkpoint.bin").string()), std::string::npos) << e;
+  EXPECT_NE(e.find("checksum"), std::string::npos) << e;
+  const fs::path flipped = copy_of_reference("tank_flipped");
+  std::string bad = good;
+  bad[bad.size() / 3] ^= 0x01;
+  std::ofstream(flipped / "checkpoint.bin", std::ios::binary | std::ios::trunc) << bad;
+  EXPECT_NE(resume_error(flipped).find("checksum"), std::string::npos);
+  // Another scene: a whole checkpoint whose scene builds 1500 particles, not the 1000 it holds.
+  const fs::path other = copy_of_reference("tank_other_scene");
+  edit_checkpoint(ref / "checkpoint.bin", other / "checkpoint.bin", "tank", "particles", 1500);
+  e = resume_error(other);
+  EXPECT_NE(e.find((other / "checkpoint.bin").string()), std::string::npos) << e;
+  EXPECT_NE(e.find("another scene"), std::string::npos) << e;
+  // The checkpoint beside another run's torque.csv (same length, other values), and beside
+  // a torque.csv shorter than the checkpoint's (rows lost).
+  const fs::path csv = copy_of_reference("tank_other_csv");
+  std::string rows = slurp(csv / "torque.csv");
+  rows[rows.size() / 2] = rows[rows.size() / 2] == '1' ? '2' : '1';
+  std::ofstream(csv / "torque.csv", std::ios::binary | std::ios::trunc) << rows;
+  e = resume_error(csv);
+  EXPECT_NE(e.find((csv / "torque.csv").string()), std::string::npos) << e;
+  EXPECT_NE(e.find("another run"), std::string::npos) << e;
+  std::ofstream(csv / "torque.csv", std::ios::binary | std::ios::trunc) << rows.substr(0, rows.size() / 2);
+  e = resume_error(csv);
+  EXPECT_NE(e.find("rows would be lost"), std::string::npos) << e;
+}
