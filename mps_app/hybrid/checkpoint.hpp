@@ -12,8 +12,9 @@
 //    part; the implicit diffusion's backend is set up afresh each step);
 //  - mc: the walkers done (each walker's random stream is a function of (seed, walker), so
 //    there is no generator state to keep), their outlet heights and c, the visit counts.
-// The flow is stored, not recomputed: it is a few doubles per cell (3 per cell plus the face
-// kinds: 0.1 MB at the default resolution), where SIMPLEC costs seconds to minutes.
+// The flow is stored, not recomputed: 3 doubles per cell and the face kinds, about 0.3 MB of a
+// 0.48 MB checkpoint at the default resolution (16 cells per width), where SIMPLEC took 6 s
+// (1 thread, loaded machine); both grow with the cells, the solve faster than the bytes.
 // Resumes are bitwise at the same thread count (mc: at any thread count).
 // The hybrid writes its CSVs (outlet_profile.csv, field.csv) at the end only: a resumed run
 // writes them whole, as the uninterrupted run does.

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "common/checkpoint_file.hpp"
+#include "common/checkpoint_options.hpp"
 #include "hybrid/checkpoint.hpp"
 #include "hybrid/run.hpp"
 
@@ -101,18 +102,11 @@ void add_command(CLI::App& app) {
   sub->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS)")
       ->check(CLI::PositiveNumber);
   sub->add_flag("-q,--quiet", o->quiet, "No progress output");
-  sub->add_option("--checkpoint-every", o->checkpoint_every,
-                  "Write OUT/checkpoint.bin every K steps (hybrid) or K walkers (mc), atomically; "
-                  "0: only at the end and on SIGINT/SIGTERM. fvm and fvm2 are steady solves: "
-                  "refused")
-      ->check(CLI::NonNegativeNumber);
-  auto* resume_opt = sub->add_option(
-      "--resume", o->resume,
-      "Continue the hybrid or mc run in this output directory from its checkpoint (the scene, "
-      "method and flow are the checkpoint's; bitwise the uninterrupted run at the same thread "
-      "count)")->check(CLI::ExistingDirectory);
-  for (auto* opt : {pe_opt, method_opt, scene_opt, resolution_opt, ppw_opt, walkers_opt, out_opt})
-    resume_opt->excludes(opt);
+  add_checkpoint_options(sub, o->checkpoint_every, o->resume,
+                         "steps (hybrid) or K walkers (mc)",
+                         "its method and flow too; the CSVs are written at the end",
+                         {pe_opt, method_opt, scene_opt, resolution_opt, ppw_opt, walkers_opt, out_opt},
+                         ". fvm and fvm2 are steady solves (no time steps): refused");
   sub->callback([o] {
     const int rc = run_command(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);

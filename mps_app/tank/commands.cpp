@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "common/checkpoint_file.hpp"
+#include "common/checkpoint_options.hpp"
 #include "tank/checkpoint.hpp"
 #include "tank/run.hpp"
 
@@ -59,17 +60,8 @@ void add_command(CLI::App& app) {
   sub->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS)")->check(CLI::PositiveNumber);
   sub->add_flag("-q,--quiet", o->quiet, "No progress output");
   sub->add_flag("--no-plot", o->no_plot, "Do not draw the charts");
-  sub->add_option("--checkpoint-every", o->checkpoint_every,
-                  "Write OUT/checkpoint.bin every K steps (atomically; 0: only at the end and on "
-                  "SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
-  auto* resume_opt = sub->add_option(
-      "--resume", o->resume,
-      "Continue the run in this output directory from its checkpoint (the scene is the "
-      "checkpoint's; torque.csv is appended to; bitwise the uninterrupted run at the same "
-      "thread count)")->check(CLI::ExistingDirectory);
-  // A resumed run is the checkpoint's scene and directory: nothing that would change them.
-  for (auto* opt : {scene_opt, particles_opt, revolutions_opt, out_opt}) resume_opt->excludes(opt);
+  add_checkpoint_options(sub, o->checkpoint_every, o->resume, "steps", "torque.csv is appended to",
+                         {scene_opt, particles_opt, revolutions_opt, out_opt});
   sub->callback([o] {
     const int rc = run_command(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);

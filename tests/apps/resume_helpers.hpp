@@ -134,6 +134,25 @@ inline nlohmann::json summary(const fs::path& out) {
   return nlohmann::json::parse(slurp(out / "summary.json"));
 }
 
+// Stops the run with sig and checks the clean stop: exit status 128 + sig, summary.json with
+// the signal's name as `stop`, `completed` false and the resume command for `out` in
+// `stop_reason`. Returns the summary.
+inline nlohmann::json expect_clean_stop(pid_t pid, int sig, const fs::path& out) {
+  const int st = stop(pid, sig);
+  EXPECT_TRUE(WIFEXITED(st)) << "killed instead of stopping cleanly";
+  EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 128 + sig);
+  if (!fs::exists(out / "summary.json")) {
+    ADD_FAILURE() << "no summary.json after the stop";
+    return {};
+  }
+  const auto js = summary(out);
+  EXPECT_EQ(js["stop"], sig == SIGINT ? "SIGINT" : "SIGTERM");
+  EXPECT_EQ(js["completed"], false);
+  EXPECT_NE(js["stop_reason"].get<std::string>().find("--resume " + out.string()), std::string::npos)
+      << js["stop_reason"];
+  return js;
+}
+
 // Every field of a checkpoint of `application`.
 inline std::vector<pamg::mps::CheckpointReader::Field> checkpoint_fields(const fs::path& path,
                                                                          const char* application) {

@@ -193,15 +193,8 @@ TEST_P(DamBreakSignal, StopsCleanlyWithACheckpointAndResumesToTheSameEnd) {
   const fs::path out = scratch(sig == SIGINT ? "sigint" : "sigterm");
   const pid_t pid = spawn(run_args(out));
   ASSERT_TRUE(wait_for(out, total_rows / 3, pid)) << "the run ended before it could be stopped";
-  kill(pid, sig);
-  const int st = wait_status(pid);
-  ASSERT_TRUE(WIFEXITED(st)) << "killed instead of stopping cleanly";
-  EXPECT_EQ(WEXITSTATUS(st), 128 + sig);
-  const auto js = summary(out);
-  EXPECT_EQ(js["stop"], sig == SIGINT ? "SIGINT" : "SIGTERM");
-  EXPECT_EQ(js["completed"], false);
-  EXPECT_NE(js["stop_reason"].get<std::string>().find("--resume " + out.string()), std::string::npos)
-      << js["stop_reason"];
+  const auto js = expect_clean_stop(pid, sig, out);
+  ASSERT_FALSE(js.empty());
   // The checkpoint is the state the run stopped in.
   EXPECT_EQ(read_state(out / "checkpoint.bin").steps, js["steps"].get<long long>());
   ASSERT_EQ(run_to_end({"dam-break", "--resume", out.string(), "--threads", "1", "--quiet",

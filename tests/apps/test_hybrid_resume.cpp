@@ -118,15 +118,9 @@ TEST(HybridResume, SigtermStopsWithACheckpointAndASummaryAndResumesToTheSameEnd)
   const pid_t pid = spawn(run_args("hybrid", out), out.string() + ".err");
   ASSERT_TRUE(wait_until(pid, [&] { return fs::exists(out / "checkpoint.bin"); }))
       << "the run ended before it could be stopped";
-  const int st = stop(pid, SIGTERM);
-  ASSERT_TRUE(WIFEXITED(st)) << "killed instead of stopping cleanly";
-  EXPECT_EQ(WEXITSTATUS(st), 128 + SIGTERM);
-  const auto js = summary(out);
-  EXPECT_EQ(js["stop"], "SIGTERM");
-  EXPECT_EQ(js["completed"], false);
+  const auto js = expect_clean_stop(pid, SIGTERM, out);
+  ASSERT_FALSE(js.empty());
   EXPECT_EQ(js["unit"], "steps");
-  EXPECT_NE(js["stop_reason"].get<std::string>().find("--resume " + out.string()), std::string::npos)
-      << js["stop_reason"];
   EXPECT_EQ(done_at(out), js["done"].get<long long>());  // the state it stopped in
   ASSERT_EQ(run_to_end(resume_args("hybrid", out), out.string() + ".err"), 0)
       << slurp(out.string() + ".err");

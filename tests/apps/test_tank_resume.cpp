@@ -95,14 +95,8 @@ TEST(TankResume, SigtermStopsWithACheckpointAndASummaryAndResumesToTheSameEnd) {
   const pid_t pid = spawn(run_args(out), out.string() + ".err");
   ASSERT_TRUE(wait_until(pid, [&] { return count_lines(out / "torque.csv") >= 2; }))
       << "the run ended before it could be stopped";
-  const int st = stop(pid, SIGTERM);
-  ASSERT_TRUE(WIFEXITED(st)) << "killed instead of stopping cleanly";
-  EXPECT_EQ(WEXITSTATUS(st), 128 + SIGTERM);
-  const auto js = summary(out);
-  EXPECT_EQ(js["stop"], "SIGTERM");
-  EXPECT_EQ(js["completed"], false);
-  EXPECT_NE(js["stop_reason"].get<std::string>().find("--resume " + out.string()), std::string::npos)
-      << js["stop_reason"];
+  const auto js = expect_clean_stop(pid, SIGTERM, out);
+  ASSERT_FALSE(js.empty());
   // The checkpoint is the state the run stopped in (not the last periodic one).
   EXPECT_EQ(checkpoint_step(out), js["steps"].get<long>());
   EXPECT_EQ(count_lines(out / "torque.csv"), 1 + js["steps"].get<long>());
@@ -148,6 +142,12 @@ TEST(TankResume, BadCheckpointsAreClearErrorsNamingTheFile) {
   e = resume_error(other);
   EXPECT_NE(e.find((other / "checkpoint.bin").string()), std::string::npos) << e;
   EXPECT_NE(e.find("another scene"), std::string::npos) << e;
+  // A run that ended steady: nothing to resume (the loop would step past its end).
+  const fs::path steady = copy_of_reference("tank_steady");
+  auto done = field_as<pamg::mps::tank::DriveResult>(checkpoint_fields(ref / "checkpoint.bin", "tank"), "result");
+  done.steady = true;
+  edit_checkpoint(ref / "checkpoint.bin", steady / "checkpoint.bin", "tank", "result", done);
+  EXPECT_NE(resume_error(steady).find("nothing to resume"), std::string::npos);
   // The checkpoint beside another run's torque.csv (same length, other values), and beside
   // a torque.csv shorter than the checkpoint's (rows lost).
   const fs::path csv = copy_of_reference("tank_other_csv");
