@@ -107,6 +107,19 @@ TEST(Checkpoint, RoundTripAndEveryCorruptionIsAnError) {
     EXPECT_EQ(r.get_string("s"), "a scene");
     r.finish();
   }
+  {
+    // Every field as it is stored, copied into a new file: the same bytes.
+    CheckpointReader r(path, "test-app");
+    const auto fields = r.all_fields();
+    ASSERT_EQ(fields.size(), 3u);
+    EXPECT_EQ(fields[1].tag, "v");
+    EXPECT_EQ(fields[1].elem, sizeof(double));
+    EXPECT_EQ(fields[1].count, 3u);
+    CheckpointWriter copy("test-app");
+    for (const auto& f : fields) copy.put_raw(f.tag, f.elem, f.count, f.bytes);
+    copy.write(path + ".copy");
+    EXPECT_EQ(slurp(path + ".copy"), slurp(path));
+  }
   // Another application's file, a field read under the wrong name, fields left unread.
   EXPECT_NE(error_of([&] { CheckpointReader(path, "other"); }).find("test-app"), std::string::npos);
   EXPECT_NE(error_of([&] { CheckpointReader r(path, "test-app"); r.get<long long>("m"); })

@@ -18,8 +18,8 @@ namespace {
 
 // About 1000 liquid particles, 23 steps per revolution: 0.2 revolutions are 5 steps, a
 // checkpoint after steps 2 and 4.
-std::vector<std::string> run_args(const fs::path& out) {
-  return {"tank", "--particles", "1000", "--revolutions", "0.2", "--threads", "1", "--quiet",
+std::vector<std::string> run_args(const fs::path& out, const char* revolutions = "0.2") {
+  return {"tank", "--particles", "1000", "--revolutions", revolutions, "--threads", "1", "--quiet",
           "--no-plot", "--checkpoint-every", "2", "--out", out.string()};
 }
 
@@ -105,7 +105,10 @@ TEST(TankResume, SigtermStopsWithACheckpointAndASummaryAndResumesToTheSameEnd) {
 }
 
 TEST(TankResume, BadCheckpointsAreClearErrorsNamingTheFile) {
-  const fs::path& ref = reference_run();
+  // A run of 2 steps to spoil (its final checkpoint and torque.csv).
+  const fs::path ref = scratch("tank_short");
+  ASSERT_EQ(run_to_end(run_args(ref, "0.05")), 0);
+  ASSERT_EQ(count_lines(ref / "torque.csv"), 3);
   auto resume_error = [](const fs::path& dir) {
     const auto r = run_capture(resume_args(dir), dir.string() + ".err");
     EXPECT_EQ(r.status, 1) << r.err;  // an error, not a crash
