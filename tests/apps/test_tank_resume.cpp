@@ -8,7 +8,11 @@
 #include <string>
 #include <vector>
 
+#include <csignal>
+
+#include "flow/projection.hpp"
 #include "resume_helpers.hpp"
+#include "tank/checkpoint.hpp"
 #include "tank/driver.hpp"
 
 namespace fs = std::filesystem;
@@ -163,4 +167,66 @@ TEST(TankResume, BadCheckpointsAreClearErrorsNamingTheFile) {
   std::ofstream(csv / "torque.csv", std::ios::binary | std::ios::trunc) << rows.substr(0, rows.size() / 2);
   e = resume_error(csv);
   EXPECT_NE(e.find("rows would be lost"), std::string::npos) << e;
+}
+
+// The torque-steadiness detector across a resume: the time loop with a step that holds the
+// liquid still (a test double, as in test_tank_run.cpp: the torque then repeats each
+// revolution and the run ends steady after about 1.3 revolutions), stopped by a SIGTERM
+// raised in the middle of the first revolution and resumed in-process, must stop at the same
+// step as the run that was not stopped: the detector's decision after the resume reads the
+// records from before it.
+namespace {
+namespace tank = pamg::mps::tank;
+
+struct StillRun {
+  tank::DriveResult result;
+  std::string csv;
+};
+
+StillRun still_run(const fs::path& out, long raise_at, bool resume) {
+  tank::SceneRecipe recipe;
+  recipe.text = "[particles]\nparticles = 3000\n[run]\nrevolutions = 3.0\nsteady_tolerance = 0.05\n"
+                "courant = 2.0\n[output]\nvtu_per_revolution = 0\n";
+  recipe.name = "still.toml";
+  auto ck = resume ? tank::TankCheckpoints::resume(out.string(), 3, true)
+                   : std::make_unique<tank::TankCheckpoints>(recipe, out.string(), 3, true);
+  const tank::Scene s = tank::make_scene(ck->recipe());
+  tank::TankState st;
+  tank::prepare(s, st);
+  pamg::mps::flow::FlowParams<3> fp;
+  fp.spacing = st.spacing;
+  fp.radius = s.radius;
+  fp.dt = st.dt;
+  pamg::mps::flow::FlowSolver<3> solver(st.geometry.walls, fp, st.position, st.velocity);
+  long repaired = 0, degenerate = 0, calls = 0;
+  ck->attach(solver, repaired, degenerate);
+  const tank::FlowStep still = [&](tank::TankState&, double) {
+    if (++calls == raise_at) std::raise(SIGTERM);  // handled: a stop after this step
+    return tank::StepReport{3, 0.0, 6, 0.0};
+  };
+  tank::RunOptions o{out.string(), false, false, ck.get()};
+  StillRun r{tank::drive(s, st, still, o), ""};
+  r.csv = slurp(out / "torque.csv");
+  return r;
+}
+}  // namespace
+
+TEST(TankResume, SteadinessDetectorContinuesAcrossAResume) {
+  const fs::path whole = scratch("tank_still_whole"), stopped = scratch("tank_still_stopped");
+  const StillRun ref = still_run(whole, -1, false);
+  ASSERT_TRUE(ref.result.steady);
+  ASSERT_GT(ref.result.revolutions, 1.0);
+  const long at = ref.result.steps / 2;  // within the first revolution+: before it can be steady
+  const StillRun first = still_run(stopped, at, false);
+  EXPECT_FALSE(first.result.steady);
+  EXPECT_EQ(first.result.steps, at);
+  EXPECT_EQ(summary(stopped)["stop"], "SIGTERM");
+  const StillRun rest = still_run(stopped, -1, true);
+  EXPECT_TRUE(rest.result.steady);
+  EXPECT_EQ(rest.result.steps, ref.result.steps);
+  EXPECT_EQ(rest.result.torque, ref.result.torque);
+  EXPECT_EQ(rest.csv, ref.csv);
+  EXPECT_EQ(summary(stopped)["resumed_from_step"], at);
+  // And a run that ended steady is not resumed.
+  EXPECT_NE(error_of([&] { still_run(stopped, -1, true); }).find("nothing to resume"), std::string::npos);
 }
