@@ -45,6 +45,9 @@ class Runner {
     init_result();
     if (!o_.out.empty()) {
       std::filesystem::create_directories(o_.out);
+      // A checkpoint left in out by an earlier run is not this run's.
+      std::error_code ec;
+      std::filesystem::remove(checkpoint_path(o_.out), ec);
       write_file_atomically(o_.out + "/scene.toml", to_toml(scene_));
       front_.open(o_.out + "/front.csv", std::ios::trunc);
       if (!front_) throw Error("cannot write " + o_.out + "/front.csv");

@@ -109,6 +109,8 @@ void HybridCheckpoints::begin_common() {
   std::error_code ec;
   std::filesystem::create_directories(out_, ec);
   if (ec) throw Error("hybrid: cannot create " + out_ + ": " + ec.message());
+  // A fresh run: a checkpoint left in out by an earlier run is not this run's.
+  if (!reader_) std::filesystem::remove(checkpoint_path(out_), ec);
   if (handle_signals_) signals_.emplace();
   t0_ns_ = now_ns();
 }

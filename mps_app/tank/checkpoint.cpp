@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <utility>
 
 #include "flow/projection.hpp"
@@ -63,7 +64,12 @@ long TankCheckpoints::begin(TankState& st, const DriveLoop& loop, std::ofstream&
   if (!solver_) throw Error("tank: checkpoints need the flow solver (attach) before the loop");
   if (handle_signals_) signals_.emplace();
   t0_ns_ = now_ns();
-  if (!reader_) return 1;
+  if (!reader_) {
+    // A fresh run: a checkpoint left in out by an earlier run is not this run's.
+    std::error_code ec;
+    std::filesystem::remove(checkpoint_path(out_), ec);
+    return 1;
+  }
   CheckpointReader& c = *reader_;
   const long n = c.get<long>("step");
   const double angle = c.get<double>("impeller_angle");
