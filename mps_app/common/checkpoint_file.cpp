@@ -83,19 +83,34 @@ void CheckpointWriter::put_bytes(std::string_view tag, const void* data, std::si
   buf_.append(static_cast<const char*>(data), elem * count);
 }
 
+void CheckpointWriter::put_raw(std::string_view tag, std::size_t elem, std::size_t count,
+                               std::string_view bytes) {
+  if (bytes.size() != elem * count)
+    throw Error("checkpoint field '" + std::string(tag) + "': " + std::to_string(bytes.size()) +
+                " bytes for " + std::to_string(count) + " elements of " + std::to_string(elem));
+  put_bytes(tag, bytes.data(), elem, count);
+}
+
 void CheckpointWriter::write(const std::string& path) {
   std::string out = buf_;
   append_u64(out, fnv1a(buf_));
   write_file_atomically(path, out);
 }
 
-CheckpointReader::CheckpointReader(const std::string& path, std::string_view application)
-    : path_(path) {
+std::string read_text_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error("cannot read checkpoint " + path + " (no such file?)");
+  if (!f) throw Error("cannot read " + path + " (no such file?)");
   std::ostringstream s;
   s << f.rdbuf();
-  buf_ = s.str();
+  if (f.bad()) throw Error("reading " + path + " failed");
+  return s.str();
+}
+
+CheckpointReader::CheckpointReader(const std::string& path, std::string_view application)
+    : path_(path) {
+  if (!std::filesystem::is_regular_file(path))
+    throw Error("cannot read checkpoint " + path + " (no such file?)");
+  buf_ = read_text_file(path);
   if (buf_.size() < kMagic.size() + 4 + 8 + 8 || buf_.compare(0, kMagic.size(), kMagic) != 0)
     fail("not a pamg checkpoint (bad magic or too short)");
   end_ = buf_.size() - 8;
@@ -169,6 +184,52 @@ std::string CheckpointReader::get_string(std::string_view tag) {
   pos_ += n;
   header_read_ = false;
   return s;
+}
+
+FileMark mark_file(const std::string& path) {
+  const std::string bytes = read_text_file(path);
+  return {bytes.size(), fnv1a(bytes)};
+}
+
+void restore_file(const std::string& path, const FileMark& mark) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f)
+    throw Error("resume: cannot read " + path + ", the checkpoint needs its first " +
+                std::to_string(mark.bytes) + " bytes (rows would be lost)");
+  std::string head(mark.bytes, '\0');
+  f.read(head.data(), static_cast<std::streamsize>(mark.bytes));
+  if (static_cast<std::uint64_t>(f.gcount()) != mark.bytes)
+    throw Error("resume: " + path + " has " + std::to_string(f.gcount()) +
+                " bytes, the checkpoint needs its first " + std::to_string(mark.bytes) +
+                " bytes (rows would be lost)");
+  f.close();
+  if (fnv1a(head) != mark.checksum)
+    throw Error("resume: the first " + std::to_string(mark.bytes) + " bytes of " + path +
+                " are not the ones the checkpoint was written with (a file of another run or "
+                "scene beside this checkpoint?)");
+  std::filesystem::resize_file(path, mark.bytes);
+}
+
+std::vector<CheckpointReader::Field> CheckpointReader::all_fields() {
+  std::vector<Field> out;
+  while (pos_ < end_) {
+    if (end_ - pos_ < 8) fail("truncated field header");
+    std::uint64_t len;
+    std::memcpy(&len, buf_.data() + pos_, 8);
+    if (len > end_ - pos_ - 8) fail("truncated tag");
+    Field f;
+    f.tag.assign(buf_.data() + pos_ + 8, len);
+    if (end_ - pos_ - 8 - len < 8) fail("truncated element size of '" + f.tag + "'");
+    std::uint64_t elem;
+    std::memcpy(&elem, buf_.data() + pos_ + 8 + len, 8);
+    f.elem = elem;
+    f.count = get_count(f.tag, f.elem);
+    f.bytes.assign(buf_.data() + pos_, f.elem * f.count);
+    pos_ += f.elem * f.count;
+    header_read_ = false;
+    out.push_back(std::move(f));
+  }
+  return out;
 }
 
 void CheckpointReader::finish() const {
