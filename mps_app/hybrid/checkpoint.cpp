@@ -27,6 +27,7 @@ void put_samples(CheckpointWriter& w, const std::string& tag, const OutletSample
   w.put(tag + "_y", s.y);
   w.put(tag + "_c", s.c);
   w.put(tag + "_batch", s.batch);
+  w.put(tag + "_weight", s.w);
 }
 
 OutletSamples get_samples(CheckpointReader& r, const std::string& tag) {
@@ -34,7 +35,8 @@ OutletSamples get_samples(CheckpointReader& r, const std::string& tag) {
   s.y = r.get_vector<double>(tag + "_y");
   s.c = r.get_vector<double>(tag + "_c");
   s.batch = r.get_vector<int>(tag + "_batch");
-  if (s.c.size() != s.y.size() || s.batch.size() != s.y.size())
+  s.w = r.get_vector<double>(tag + "_weight");
+  if (s.c.size() != s.y.size() || s.batch.size() != s.y.size() || s.w.size() != s.y.size())
     r.fail("the " + tag + " samples' arrays differ in length");
   return s;
 }
@@ -167,6 +169,8 @@ long long HybridCheckpoints::begin(const HybridLoop& loop) {
   auto newest = c.get_vector<double>("seeding_rows");
   auto samples = get_samples(c, "crossings");
   auto slab = get_samples(c, "slab");
+  auto slab_grid = get_samples(c, "slab_grid");
+  const auto shift = c.get<ShiftTotals>("shift");
   const auto particle_sum = c.get<long long>("particle_sum");
   const auto wall_corrections = c.get<long long>("wall_corrections");
   const auto diffusion = c.get<DiffusionStats>("diffusion");
@@ -181,6 +185,8 @@ long long HybridCheckpoints::begin(const HybridLoop& loop) {
   loop.newest = std::move(newest);
   loop.samples = std::move(samples);
   loop.slab = std::move(slab);
+  loop.slab_grid = std::move(slab_grid);
+  loop.shift = shift;
   loop.particle_sum = particle_sum;
   loop.wall_corrections = wall_corrections;
   loop.diffusion = diffusion;
@@ -199,6 +205,8 @@ void HybridCheckpoints::after_step(long long done, long long total, const Hybrid
     w.put("seeding_rows", loop.newest);
     put_samples(w, "crossings", loop.samples);
     put_samples(w, "slab", loop.slab);
+    put_samples(w, "slab_grid", loop.slab_grid);
+    w.put("shift", loop.shift);
     w.put("particle_sum", loop.particle_sum);
     w.put("wall_corrections", loop.wall_corrections);
     w.put("diffusion", loop.diffusion);

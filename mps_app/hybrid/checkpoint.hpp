@@ -8,7 +8,7 @@
 // OUT/checkpoint.bin (common/checkpoint_file: atomic, every field checked) holds the scene as
 // the command line made it (SceneRecipe), the steady flow, and the loop's state:
 //  - hybrid: particles and their c, the seeding rows, the outlet and slab samples, the
-//    particle sum, the wall corrections and the diffusion totals (the shifting has no random
+//    particle sum, the wall corrections, the diffusion and shift totals (the shifting has no random
 //    part; the implicit diffusion's backend is set up afresh each step);
 //  - mc: the walkers done (each walker's random stream is a function of (seed, walker), so
 //    there is no generator state to keep), their outlet heights and c, the visit counts.
@@ -51,6 +51,8 @@ struct HybridLoop {
   std::vector<double>& newest;  // the seeding rows
   OutletSamples& samples;
   OutletSamples& slab;
+  OutletSamples& slab_grid;  // the same, binned by the grid's outflow (a diagnostic)
+  ShiftTotals& shift;
   long long& particle_sum;
   long long& wall_corrections;
   DiffusionStats& diffusion;

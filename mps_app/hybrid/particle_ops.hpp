@@ -86,6 +86,14 @@ struct DiffusionStats {
   bool implicit = false;
 };
 
+// The mixedness sum c (1 - c) over the channel: its change by the diffusion and by the shift's
+// correction, and the shifts' sum of squares, accumulated over a run (summary.json's
+// shift_rms and shift_to_diffusion).
+struct ShiftTotals {
+  double by_diffusion = 0.0, by_shift = 0.0, shift_sq = 0.0;
+  long long shifted = 0;
+};
+
 class LsmpsDiffusion {
  public:
   LsmpsDiffusion(double diffusivity, double l0, double re_in_l0, double implicit_threshold,

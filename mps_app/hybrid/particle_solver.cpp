@@ -99,8 +99,7 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p, HybridC
       if (x[i][0] >= 0.0 && x[i][0] < L) q += cc[i] * (1.0 - cc[i]);
     return q;
   };
-  double mix_by_diffusion = 0.0, mix_by_shift = 0.0, shift_sq = 0.0;
-  long long shifted = 0;
+  ShiftTotals shift;
   LsmpsDiffusion diffusion(diff, l0, hy.re, hy.implicit_threshold, hy.solver, hy.tolerance);
   DiffusionStats dstats;
   pp::NeighborSearch<2> search(re);
@@ -128,7 +127,7 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p, HybridC
     }
   };
   // Checkpoints (hybrid/checkpoint.hpp): a resumed run restores these and continues.
-  const HybridLoop loop{x, c, newest, samples, slab, particle_sum, res.wall_corrections, dstats, dt};
+  const HybridLoop loop{x, c, newest, samples, slab, slab_grid, shift, particle_sum, res.wall_corrections, dstats, dt};
   for (long long s = ck ? ck->begin(loop) : 0; s < steps; ++s) {
     const double t = (s + 1) * dt;
     x_old = x;
@@ -170,7 +169,7 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p, HybridC
     const double q0 = mixedness(c);
     diffusion.step(ms, nbr, dt, c, dstats, &grad);
     const double q1 = mixedness(c);
-    mix_by_diffusion += q1 - q0;
+    shift.by_diffusion += q1 - q0;
     if (res.shift_beta > 0.0) {
       pp::XuShiftParams sp;
       sp.beta = res.shift_beta;
@@ -185,11 +184,11 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p, HybridC
         const Vec2 q = x[i] + d;
         if (q[0] < 0.0 || q[0] >= L || !g.fluid_at(q[0], q[1])) continue;
         x[i] = q;
-        shift_sq += d.squaredNorm();
-        ++shifted;
+        shift.shift_sq += d.squaredNorm();
+        ++shift.shifted;
         if (roles[i] == pp::Role::unknown) c[i] = std::clamp(c[i] + d.dot(grad[i]), 0.0, 1.0);
       }
-      mix_by_shift += mixedness(c) - q1;
+      shift.by_shift += mixedness(c) - q1;
     }
     if (t > t_start) {
       const int batch = std::min(static_cast<int>((t - t_start) / window), hy.batches - 1);
@@ -217,8 +216,8 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p, HybridC
   res.implicit = dstats.implicit;
   res.solves = dstats.solves;
   res.fallbacks = dstats.fallbacks;
-  res.shift_rms = shifted > 0 ? std::sqrt(shift_sq / shifted) / l0 : 0.0;
-  res.shift_to_diffusion = mix_by_diffusion != 0.0 ? mix_by_shift / mix_by_diffusion : 0.0;
+  res.shift_rms = shift.shifted > 0 ? std::sqrt(shift.shift_sq / shift.shifted) / l0 : 0.0;
+  res.shift_to_diffusion = shift.by_diffusion != 0.0 ? shift.by_shift / shift.by_diffusion : 0.0;
   res.mean_particles = steps > 0 ? particle_sum / steps : 0;
   // The grid's outflow per bin (the outlet faces are rows of the bottom band).
   OutletProfile faces;
