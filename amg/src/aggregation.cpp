@@ -5,6 +5,7 @@
 
 #include "pamg/error.hpp"
 #include "block_numbering.hpp"
+#include "large_arrays.hpp"
 #include "parallel.hpp"
 
 #ifdef _OPENMP
@@ -65,7 +66,10 @@ namespace {
 class Buckets {
  public:
   Buckets(index_t n, index_t max_key)
-      : head_(static_cast<std::size_t>(max_key) + 1, -1), next_(n, -1), prev_(n, -1), key_(n, -1) {}
+      : head_(static_cast<std::size_t>(max_key) + 1, -1),
+        next_(detail::large_vector<index_t>(n, -1)),
+        prev_(detail::large_vector<index_t>(n, -1)),
+        key_(detail::large_vector<index_t>(n, -1)) {}
   void insert(index_t i, index_t key) {
     key_[i] = key;
     prev_[i] = -1;
@@ -176,8 +180,8 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
   const CsrView s = symmetric ? a : sym_storage.view();
 
   Aggregates out;
-  out.aggregate.assign(n, -1);
-  std::vector<char> marked(n, 0);
+  detail::assign_large(out.aggregate, n, index_t{-1});
+  std::vector<char> marked = detail::large_vector<char>(n, 0);
 
   // Rows left out: strongly diagonally dominant (a_ii >= delta sum_j |a_ij|), which includes
   // rows without off-diagonal entries (Dirichlet rows kept in the system).
@@ -198,7 +202,7 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
 
   // Strong set S_i: j with -s_ij >= beta max_k(-s_ik), s the symmetrised matrix, j in the block
   // of i. Stored as a mask over the entries of s.
-  std::vector<char> strong(s.col.size(), 0);
+  std::vector<char> strong = detail::large_vector<char>(s.col.size(), 0);
 #pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
   for (index_t i = 0; i < n; ++i) {
     double most_negative = 0;
@@ -217,7 +221,7 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
   // across blocks as well, so that each block would start where the unblocked pairing does,
   // was measured worse: 2D Poisson 10^6 took 15 iterations against 11 with in-block counts and
   // 8 unblocked.)
-  std::vector<index_t> m(n, 0);
+  std::vector<index_t> m = detail::large_vector<index_t>(n, 0);
 #pragma omp parallel for schedule(dynamic, 1) if (nblocks > 1 && n > detail::kParallelRows)
   for (index_t b = 0; b < nblocks; ++b) {
     const index_t lo = b * block, hi = std::min<index_t>(n, lo + block);
@@ -241,7 +245,7 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
 Aggregates compose(const Aggregates& first, const Aggregates& second) {
   Aggregates out;
   out.count = second.count;
-  out.aggregate.resize(first.aggregate.size());
+  detail::assign_large(out.aggregate, first.aggregate.size(), index_t{0});
   for (std::size_t i = 0; i < first.aggregate.size(); ++i) {
     const index_t c = first.aggregate[i];
     out.aggregate[i] = c < 0 ? -1 : second.aggregate[c];
@@ -289,8 +293,13 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
     std::vector<offset_t> where(nc, -1);  // position of coarse column J in the current row
     auto& col = tcol[t];
     auto& val = tval[t];
-    col.reserve(static_cast<std::size_t>(a.nnz() / 3 / nthreads + 16));
-    val.reserve(col.capacity());
+    // The fine entries of the range bound its coarse entries: reserved (address space only,
+    // touched as filled), so the arrays never move; thread 0's become the coarse matrix's.
+    offset_t bound = 0;
+    for (index_t m = ptr[range[t]]; m < ptr[range[t + 1]]; ++m)
+      bound += a.row_ptr[members[m] + 1] - a.row_ptr[members[m]];
+    detail::reserve_large(col, static_cast<std::size_t>(t == 0 ? a.nnz() : bound));
+    detail::reserve_large(val, col.capacity());
     for (index_t ic = range[t]; ic < range[t + 1]; ++ic) {
       const std::size_t row_start = col.size();
       for (index_t m = ptr[ic]; m < ptr[ic + 1]; ++m) {
@@ -324,10 +333,12 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
     }
   }
   for (index_t ic = 0; ic < nc; ++ic) c.row_ptr[ic + 1] += c.row_ptr[ic];
+  c.col = std::move(tcol[0]);  // within its reserve: no copy
+  c.val = std::move(tval[0]);
   c.col.resize(c.row_ptr[nc]);
   c.val.resize(c.row_ptr[nc]);
 #pragma omp parallel for num_threads(nthreads) schedule(static, 1)
-  for (int t = 0; t < nthreads; ++t) {
+  for (int t = 1; t < nthreads; ++t) {
     const offset_t base = c.row_ptr[range[t]];
     std::copy(tcol[t].begin(), tcol[t].end(), c.col.begin() + base);
     std::copy(tval[t].begin(), tval[t].end(), c.val.begin() + base);

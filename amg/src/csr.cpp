@@ -5,8 +5,13 @@
 #include <numeric>
 #include <string>
 
+#include "large_arrays.hpp"
 #include "pamg/error.hpp"
 #include "parallel.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace pamg {
 namespace {
@@ -184,9 +189,9 @@ CsrMatrix copy(const CsrView& a) {
   CsrMatrix m;
   m.rows = a.rows;
   m.cols = a.cols;
-  m.row_ptr.assign(a.row_ptr.begin(), a.row_ptr.end());
-  m.col.assign(a.col.begin(), a.col.end());
-  m.val.assign(a.val.begin(), a.val.end());
+  detail::copy_large(m.row_ptr, a.row_ptr);
+  detail::copy_large(m.col, a.col);
+  detail::copy_large(m.val, a.val);
   return m;
 }
 
@@ -240,35 +245,71 @@ CsrMatrix transpose(const CsrView& a) {
 
 bool is_symmetric(const CsrView& a, double rel_tol) {
   if (a.rows != a.cols) return false;
-  // Each entry (i, j) looks up (j, i) by binary search in the sorted row j: no transposed copy.
+  // One pass, no transposed copy. Rows are split into one contiguous range per thread. Row i's
+  // upper entries (i, j), j > i, are met in increasing i; so, within a range, the mirrors (j, i)
+  // in row j are met in the order row j stores them: a cursor per row walks its lower entries
+  // (from the first with a column in the range) and must meet exactly i each time. At the end
+  // every cursor must stand on the first entry with a column >= j: no lower entry was left
+  // without its mirror. Pairs across two ranges (few for a local ordering) are looked up by
+  // binary search and counted against the lower entries across ranges: equal counts, each
+  // found mirror distinct, so none is missing. The answer does not depend on the split.
+  const index_t n = a.rows;
+  std::vector<offset_t> cursor(static_cast<std::size_t>(n));
+  auto close = [&](offset_t x, offset_t y) {
+    return std::abs(a.val[x] - a.val[y]) <= rel_tol * std::max(std::abs(a.val[x]), std::abs(a.val[y]));
+  };
   bool sym = true;
-#pragma omp parallel for schedule(static) reduction(&& : sym) if (a.rows > kParallelRows)
-  for (index_t i = 0; i < a.rows; ++i) {
-    for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1] && sym; ++k) {
-      const index_t j = a.col[k];
-      if (j <= i) continue;  // each pair once, from its upper entry
-      const index_t* b = a.col.data() + a.row_ptr[j];
-      const index_t* e = a.col.data() + a.row_ptr[j + 1];
-      const index_t* f = std::lower_bound(b, e, i);
-      if (f == e || *f != i) {
-        sym = false;
-        break;
+  offset_t cross_upper = 0, cross_lower = 0;
+#pragma omp parallel reduction(&& : sym) reduction(+ : cross_upper, cross_lower) if (n > kParallelRows)
+  {
+    index_t lo = 0, hi = n;
+#ifdef _OPENMP
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    lo = static_cast<index_t>(static_cast<long long>(n) * t / nt);
+    hi = static_cast<index_t>(static_cast<long long>(n) * (t + 1) / nt);
+#endif
+    const index_t* col = a.col.data();
+    for (index_t j = lo; j < hi; ++j) {
+      const offset_t b = a.row_ptr[j], e = a.row_ptr[j + 1];
+      offset_t k = b;
+      while (k < e && col[k] < lo) ++k;
+      cross_lower += k - b;
+      cursor[j] = k;
+    }
+    for (index_t i = lo; i < hi && sym; ++i) {
+      offset_t k = a.row_ptr[i + 1];
+      const offset_t b = a.row_ptr[i];
+      while (k > b && col[k - 1] > i) --k;  // first upper entry
+      for (; k < a.row_ptr[i + 1]; ++k) {
+        const index_t j = col[k];
+        offset_t m;
+        if (j < hi) {
+          m = cursor[j]++;
+          if (m >= a.row_ptr[j + 1] || col[m] != i) {
+            sym = false;
+            break;
+          }
+        } else {
+          const index_t* f = std::lower_bound(col + a.row_ptr[j], col + a.row_ptr[j + 1], i);
+          if (f == col + a.row_ptr[j + 1] || *f != i) {
+            sym = false;
+            break;
+          }
+          m = f - col;
+          ++cross_upper;
+        }
+        if (!close(k, m)) {
+          sym = false;
+          break;
+        }
       }
-      const double x = a.val[k], y = a.val[a.row_ptr[j] + (f - b)];
-      if (std::abs(x - y) > rel_tol * std::max(std::abs(x), std::abs(y))) sym = false;
+    }
+    for (index_t j = lo; j < hi && sym; ++j) {
+      const offset_t m = cursor[j];
+      if (m < a.row_ptr[j + 1] && col[m] < j) sym = false;  // a lower entry without its mirror
     }
   }
-  if (!sym) return false;
-  // The lookups above see every upper entry; an entry below the diagonal without its upper
-  // mirror is caught by counting: both triangles must hold the same number of entries.
-  offset_t upper = 0, lower = 0;
-#pragma omp parallel for schedule(static) reduction(+ : upper, lower) if (a.rows > kParallelRows)
-  for (index_t i = 0; i < a.rows; ++i)
-    for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) {
-      upper += a.col[k] > i;
-      lower += a.col[k] < i;
-    }
-  return upper == lower;
+  return sym && cross_upper == cross_lower;
 }
 
 }  // namespace pamg

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hierarchy_detail.hpp"
+#include "large_arrays.hpp"
 #include "pamg/error.hpp"
 #include "pamg/quality_aggregation.hpp"
 #include "parallel.hpp"
@@ -19,13 +20,22 @@ void Hierarchy::check_params(const HierarchyParams& p) {
     throw Error("hierarchy: coarse_size and coarse_nonzeros must be >= 1");
 }
 
-Hierarchy::Hierarchy(const CsrView& a, const HierarchyParams& p) : params_(p) {
+bool Hierarchy::find_symmetry(const CsrView& a) const {
+  switch (params_.symmetry) {
+    case Symmetry::symmetric: return true;
+    case Symmetry::nonsymmetric: return false;
+    case Symmetry::automatic: break;
+  }
+  return is_symmetric(a);
+}
+
+Hierarchy::Hierarchy(const CsrView& a, const HierarchyParams& p, bool validated) : params_(p) {
   check_params(p);
   std::vector<SetupPhase> profile;
   detail::PhaseTimer timer(profile);
-  validate(a);
+  if (!validated) validate(a);
   timer.done("validate", -1);
-  symmetric_ = is_symmetric(a);
+  symmetric_ = find_symmetry(a);
   timer.done("symmetry", -1);
   levels_.emplace_back();
   levels_[0].a = copy(a);
@@ -33,16 +43,16 @@ Hierarchy::Hierarchy(const CsrView& a, const HierarchyParams& p) : params_(p) {
   build(profile);
 }
 
-Hierarchy::Hierarchy(CsrMatrix&& a, const HierarchyParams& p) : params_(p) {
+Hierarchy::Hierarchy(CsrMatrix&& a, const HierarchyParams& p, bool validated) : params_(p) {
   levels_.emplace_back();
   levels_[0].a = std::move(a);  // first, so that A is consumed whatever is thrown below
   check_params(p);
   std::vector<SetupPhase> profile;
   detail::PhaseTimer timer(profile);
   const CsrView v = levels_[0].a.view();
-  validate(v);
+  if (!validated) validate(v);
   timer.done("validate", -1);
-  symmetric_ = is_symmetric(v);
+  symmetric_ = find_symmetry(v);
   timer.done("symmetry", -1);
   build(profile);
 }
@@ -105,7 +115,7 @@ void Hierarchy::build(std::vector<SetupPhase>& profile) {
 
 void Hierarchy::finish_level(Level& l) {
   const CsrMatrix& a = l.a;
-  l.inv_diag.assign(a.rows, 0.0);
+  detail::assign_large(l.inv_diag, a.rows, 0.0);
 #pragma omp parallel for schedule(static) if (a.rows > detail::kParallelRows)
   for (index_t i = 0; i < a.rows; ++i)
     for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k)
@@ -115,7 +125,7 @@ void Hierarchy::finish_level(Level& l) {
     // Only where every entry is a normal float: a matrix scaled beyond float's range keeps the
     // double cycle rather than overflowing or flushing entries to zero.
     const auto nnz = static_cast<offset_t>(a.val.size());
-    l.val32.resize(a.val.size());
+    detail::assign_large(l.val32, a.val.size(), 0.0f);
     bool fits = true;
 #pragma omp parallel for schedule(static) reduction(&& : fits) if (nnz > detail::kParallelEntries)
     for (offset_t k = 0; k < nnz; ++k) {
@@ -134,7 +144,7 @@ void Hierarchy::finish_level(Level& l) {
   for (index_t c : l.to_coarse.aggregate)
     if (c >= 0) ++l.members_ptr[c + 1];
   for (index_t c = 0; c < nc; ++c) l.members_ptr[c + 1] += l.members_ptr[c];
-  l.members.resize(l.members_ptr[nc]);
+  detail::assign_large(l.members, l.members_ptr[nc], index_t{0});
   std::vector<index_t> next(l.members_ptr.begin(), l.members_ptr.end() - 1);
   for (index_t i = 0; i < a.rows; ++i)
     if (l.to_coarse.aggregate[i] >= 0) l.members[next[l.to_coarse.aggregate[i]]++] = i;
@@ -155,7 +165,7 @@ bool Hierarchy::refresh_values(const CsrView& a, bool keep_coarse_factor) {
   std::vector<SetupPhase> profile;
   detail::PhaseTimer timer(profile);
   levels_[0].a = copy(a);
-  symmetric_ = is_symmetric(a);
+  symmetric_ = find_symmetry(a);
   timer.done("copy", -1);
   // The same passes as the setup, so that refresh and a fresh setup compute the same sums.
   for (int k = 0; k + 1 < num_levels(); ++k) {

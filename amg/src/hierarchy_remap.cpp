@@ -107,7 +107,7 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row,
   timer.done("validate", -1);
   // Only now the hierarchy changes: a bad map or matrix above leaves it as it was.
   levels_[0].a = copy(a);
-  symmetric_ = is_symmetric(a);
+  symmetric_ = find_symmetry(a);
   timer.done("copy", -1);
   const index_t coarsest_rows = levels_.back().a.rows;  // before the remap
   std::vector<index_t> map(old_row.begin(), old_row.end()), next;

@@ -55,6 +55,11 @@ constexpr std::array<std::pair<std::string_view, Equilibration>, 4> kEquilibrati
     {"symmetric", Equilibration::symmetric},
     {"rows", Equilibration::rows},
 }};
+constexpr std::array<std::pair<std::string_view, Symmetry>, 3> kSymmetry{{
+    {"auto", Symmetry::automatic},
+    {"symmetric", Symmetry::symmetric},
+    {"nonsymmetric", Symmetry::nonsymmetric},
+}};
 
 }  // namespace
 
@@ -63,6 +68,8 @@ std::string_view to_string(PrecondKind p) { return name_of(p, kPrecond); }
 std::string_view to_string(InnerKrylov k) { return name_of(k, kInner); }
 std::string_view to_string(AggregationKind k) { return name_of(k, kAggregation); }
 std::string_view to_string(Equilibration e) { return name_of(e, kEquilibration); }
+std::string_view to_string(Symmetry s) { return name_of(s, kSymmetry); }
+Symmetry parse_symmetry(std::string_view s) { return parse_name(s, kSymmetry, "symmetry"); }
 Equilibration parse_equilibration(std::string_view s) {
   return parse_name(s, kEquilibration, "equilibration");
 }

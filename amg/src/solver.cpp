@@ -84,6 +84,8 @@ struct Solver::Impl {
       validate(m_in);  // the diagonal is read before the hierarchy's own validation
       eq = detail::choose_equilibration(m_in, params.equilibration, params.equilibration_range);
     }
+    // Validated above and not scaled: the hierarchy need not check it again.
+    bool validated = params.equilibration != Equilibration::none;
     CsrView m = m_in;
     CsrMatrix* owned = owned_in;
     if (eq.active()) {
@@ -91,6 +93,7 @@ struct Solver::Impl {
       scaled = detail::scale_matrix(a.view(), eq);
       m = scaled.view();
       owned = &scaled;
+      validated = false;  // scaling can push entries out of range
     }
     auto keep = [&] {
       if (eq.active()) return;  // `scaled` is the matrix kept, `a` the caller's
@@ -100,20 +103,21 @@ struct Solver::Impl {
       case PrecondKind::automatic:  // resolved above
       case PrecondKind::pa_amg:
         // A handed over becomes the finest level itself: no copy of the largest matrix.
-        hierarchy = owned ? std::make_unique<Hierarchy>(std::move(*owned), params.hierarchy)
-                          : std::make_unique<Hierarchy>(m, params.hierarchy);
+        hierarchy = owned
+                        ? std::make_unique<Hierarchy>(std::move(*owned), params.hierarchy, validated)
+                        : std::make_unique<Hierarchy>(m, params.hierarchy, validated);
         precond = std::make_unique<KCycle>(*hierarchy, params.cycle);
         info = hierarchy->info();
         if (eq.active()) info.memory_bytes += a.memory_bytes();
         break;
       case PrecondKind::none:
-        validate(m);
+        if (!validated) validate(m);
         keep();
         precond = std::make_unique<IdentityPreconditioner>();
         single_level_info();
         break;
       case PrecondKind::direct:
-        validate(m);
+        if (!validated) validate(m);
         keep();
         precond = std::make_unique<DirectSolver>(inner());
         single_level_info();

@@ -27,11 +27,14 @@ struct Level {
 
 class Hierarchy {
  public:
-  Hierarchy(const CsrView& a, const HierarchyParams& p);
+  // validated: the caller has already run validate(a) with the default requirements (one
+  // validation per entry point: pamg::Solver checks A before its equilibration), else A is
+  // validated here. Symmetry: HierarchyParams::symmetry (tested once when automatic).
+  Hierarchy(const CsrView& a, const HierarchyParams& p, bool validated = false);
   // Takes A over as the finest level (Hierarchy h(std::move(a), p)): no copy of the largest
   // matrix, so a caller that does not need A back saves its size at the setup's peak. A is
   // consumed even when the constructor throws (it is validated after the move).
-  Hierarchy(CsrMatrix&& a, const HierarchyParams& p);
+  Hierarchy(CsrMatrix&& a, const HierarchyParams& p, bool validated = false);
   // Same aggregates, new values: A must have the size of the matrix of the setup.
   void refresh(const CsrView& a);
   // A matrix whose rows continue those of the last setup, refresh or remap, renumbered, with
@@ -60,6 +63,8 @@ class Hierarchy {
 
  private:
   static void check_params(const HierarchyParams& p);
+  // The symmetry of the finest matrix: the caller's word, or tested (HierarchyParams::symmetry).
+  bool find_symmetry(const CsrView& a) const;
   // Everything after the finest level is in place: aggregation, Galerkin, coarse factorisation.
   void build(std::vector<SetupPhase>& profile);
   void finish_level(Level& l);

@@ -27,18 +27,25 @@ enum class AggregationKind { pairwise, quality };
 // exceed Params::equilibration_range (rows scaled, not one tiny diagonal), then symmetric for a
 // symmetric matrix and rows otherwise.
 enum class Equilibration { automatic, none, symmetric, rows };
+// Whether A equals its transpose in pattern and values. automatic ("auto"): the hierarchy tests
+// it once per setup (one pass over A); symmetric / nonsymmetric: the caller's word, not tested
+// (a non-symmetric matrix declared symmetric gets FCG where it needs GCR and pairs on A instead
+// of (A + A^T)/2).
+enum class Symmetry { automatic, symmetric, nonsymmetric };
 
 std::string_view to_string(KrylovMethod m);
 std::string_view to_string(PrecondKind p);
 std::string_view to_string(InnerKrylov k);
 std::string_view to_string(AggregationKind k);
 std::string_view to_string(Equilibration e);
+std::string_view to_string(Symmetry s);
 // Throw pamg::Error listing the accepted names when the string is not one of them.
 KrylovMethod parse_krylov(std::string_view s);
 PrecondKind parse_precond(std::string_view s);
 InnerKrylov parse_inner_krylov(std::string_view s);
 AggregationKind parse_aggregation(std::string_view s);
 Equilibration parse_equilibration(std::string_view s);
+Symmetry parse_symmetry(std::string_view s);
 
 // Double pairwise aggregation (Notay 2010; Napov & Notay 2012).
 struct AggregationParams {
@@ -57,6 +64,7 @@ struct AggregationParams {
 
 struct HierarchyParams {
   AggregationParams aggregation;
+  Symmetry symmetry = Symmetry::automatic;  // of the finest matrix; coarse levels inherit it
   int coarse_size = 2000;        // stop coarsening when a level has at most this many rows...
   long long coarse_nonzeros = 20000;  // ...and at most this many nonzeros: a wide stencil (MPS at
                                       // re = 3.1 l0: 29 per row) makes the factorisation of 2000

@@ -1,0 +1,81 @@
+#pragma once
+// The setup's large arrays (a copy of the matrix, the strong-coupling mask, the coarse matrices,
+// the float copies) are new memory every time, and first touching it costs a page fault per 4 KB
+// page. On the virtual machines this project is measured on that was 1.1 s for 160 MB, more than
+// the rest of the 10^6 setup together (docs/solver.md, "Setup profile"). These helpers give such
+// arrays transparent huge pages where the kernel allows it on request (THP "madvise" mode, the
+// default of many distributions): 512 times fewer faults. Small arrays, other systems: a plain
+// allocation.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace pamg::detail {
+
+// Below this size an array gains little from huge pages (and may share them with others).
+inline constexpr std::size_t kLargeArrayBytes = std::size_t{8} << 20;
+
+inline void advise_huge_pages(const void* p, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (bytes < kLargeArrayBytes) return;
+  constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
+  const auto start = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t b = (start + huge - 1) & ~(huge - 1), e = (start + bytes) & ~(huge - 1);
+  // Advice only: a kernel without THP refuses it and the array gets ordinary pages.
+  if (e > b) (void)madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+// v becomes n copies of value, in fresh memory advised before it is touched (when it must grow).
+template <class T>
+void assign_large(std::vector<T>& v, std::size_t n, const T& value = T{}) {
+  if (v.capacity() < n) {
+    std::vector<T> fresh;
+    fresh.reserve(n);
+    advise_huge_pages(fresh.data(), n * sizeof(T));
+    v.swap(fresh);
+  }
+  v.assign(n, value);
+}
+
+// v becomes a copy of s (as assign_large).
+template <class T>
+void copy_large(std::vector<T>& v, std::span<const T> s) {
+  if (v.capacity() < s.size()) {
+    std::vector<T> fresh;
+    fresh.reserve(s.size());
+    advise_huge_pages(fresh.data(), s.size() * sizeof(T));
+    v.swap(fresh);
+  }
+  v.assign(s.begin(), s.end());
+}
+
+// Capacity for n elements (push_back afterwards), advised as above; the contents are dropped.
+template <class T>
+void reserve_large(std::vector<T>& v, std::size_t n) {
+  v.clear();
+  if (v.capacity() < n) {
+    std::vector<T> fresh;
+    fresh.reserve(n);
+    advise_huge_pages(fresh.data(), n * sizeof(T));
+    v.swap(fresh);
+  }
+}
+
+// A vector of n copies of value in advised memory.
+template <class T>
+std::vector<T> large_vector(std::size_t n, const T& value = T{}) {
+  std::vector<T> v;
+  assign_large(v, n, value);
+  return v;
+}
+
+}  // namespace pamg::detail

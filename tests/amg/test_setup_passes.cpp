@@ -1,0 +1,136 @@
+// The setup's passes that were cut or rewritten for speed (docs/solver.md, "Setup profile"):
+// the one-pass symmetry test against a definition by transposition, at 1 and 2 threads; the
+// caller's symmetry honoured without a test; one validation per entry point.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <random>
+#include <vector>
+
+#include "pamg/csr.hpp"
+#include "pamg/error.hpp"
+#include "pamg/gallery.hpp"
+#include "pamg/hierarchy.hpp"
+#include "pamg/solver.hpp"
+
+namespace {
+
+// By definition: A == A^T entry by entry (pattern and values, to the same relative tolerance).
+bool symmetric_by_transpose(const pamg::CsrMatrix& a, double rel_tol = 1e-12) {
+  const pamg::CsrMatrix t = pamg::transpose(a.view());
+  if (t.row_ptr != a.row_ptr || t.col != a.col) return false;
+  for (std::size_t k = 0; k < a.val.size(); ++k)
+    if (std::abs(a.val[k] - t.val[k]) > rel_tol * std::max(std::abs(a.val[k]), std::abs(t.val[k])))
+      return false;
+  return true;
+}
+
+// A symmetric random matrix past the parallel bound (so that two threads split it), with
+// couplings both near the diagonal and far across the row ranges of the threads.
+pamg::CsrMatrix random_symmetric(pamg::index_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<pamg::index_t> far(0, n - 1), near(-40, 40);
+  std::vector<pamg::index_t> ri, ci;
+  std::vector<double> v;
+  for (pamg::index_t i = 0; i < n; ++i) {
+    ri.push_back(i), ci.push_back(i), v.push_back(10.0);
+    for (int e = 0; e < 3; ++e) {
+      const pamg::index_t j = e == 0 ? far(rng) : std::clamp<pamg::index_t>(i + near(rng), 0, n - 1);
+      if (j == i) continue;
+      const double w = -1.0 - 0.001 * e;
+      ri.push_back(i), ci.push_back(j), v.push_back(w);
+      ri.push_back(j), ci.push_back(i), v.push_back(w);
+    }
+  }
+  return pamg::from_triplets(n, n, ri, ci, v, pamg::Duplicates::sum);
+}
+
+// The one-pass test agrees with the definition at 1 and 2 threads.
+void expect_agrees(const pamg::CsrMatrix& a) {
+  const bool want = symmetric_by_transpose(a);
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    EXPECT_EQ(pamg::is_symmetric(a.view()), want) << threads << " threads";
+  }
+  omp_set_num_threads(1);
+}
+
+}  // namespace
+
+TEST(SetupPasses, SymmetryTestMatchesTheDefinition) {
+  const pamg::index_t n = 60000;  // past kParallelRows: two ranges at 2 threads
+  const pamg::CsrMatrix s = random_symmetric(n, 3);
+  ASSERT_TRUE(symmetric_by_transpose(s));
+  expect_agrees(s);
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 12; ++trial) {
+    // One entry changed: its value, or dropped from the pattern (below or above the diagonal,
+    // near or far across the threads' ranges).
+    pamg::CsrMatrix m = s;
+    std::uniform_int_distribution<pamg::offset_t> pick(0, m.nnz() - 1);
+    pamg::offset_t k = pick(rng);
+    pamg::index_t row = static_cast<pamg::index_t>(
+        std::upper_bound(m.row_ptr.begin(), m.row_ptr.end(), k) - m.row_ptr.begin() - 1);
+    if (m.col[k] == row) continue;
+    if (trial % 2 == 0) {
+      m.val[k] *= 1.0 + 1e-9;
+    } else {
+      std::vector<pamg::index_t> ri, ci;
+      std::vector<double> v;
+      for (pamg::index_t i = 0; i < n; ++i)
+        for (pamg::offset_t q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q)
+          if (q != k) ri.push_back(i), ci.push_back(m.col[q]), v.push_back(m.val[q]);
+      m = pamg::from_triplets(n, n, ri, ci, v);
+    }
+    ASSERT_FALSE(symmetric_by_transpose(m));
+    expect_agrees(m);
+  }
+  // Differences below the tolerance still count as symmetric; non-square never does.
+  pamg::CsrMatrix r = s;
+  r.val[r.row_ptr[7] + 1] *= 1.0 + 1e-14;
+  expect_agrees(r);
+  EXPECT_TRUE(pamg::is_symmetric(r.view()));
+  const pamg::CsrMatrix small = pamg::gallery::convection_diffusion2d(30, 30, 10.0);
+  expect_agrees(small);
+}
+
+TEST(SetupPasses, CallersSymmetryIsTakenWithoutATest) {
+  // The same matrix declared three ways: the flag decides, the test is not run (its phase in
+  // the profile takes no pass over A, and automatic finds what the definition says).
+  const pamg::CsrMatrix c = pamg::gallery::convection_diffusion2d(40, 40, 20.0);
+  pamg::HierarchyParams p;
+  EXPECT_FALSE(pamg::Hierarchy(c.view(), p).symmetric());
+  p.symmetry = pamg::Symmetry::symmetric;
+  EXPECT_TRUE(pamg::Hierarchy(c.view(), p).symmetric());
+  const pamg::CsrMatrix s = pamg::gallery::poisson2d(80, 80);
+  p.symmetry = pamg::Symmetry::automatic;
+  EXPECT_TRUE(pamg::Hierarchy(s.view(), p).symmetric());
+  p.symmetry = pamg::Symmetry::nonsymmetric;
+  pamg::Hierarchy h(s.view(), p);
+  EXPECT_FALSE(h.symmetric());
+  // Declared non-symmetric, a symmetric matrix still solves (pairing on (A + A^T)/2 = A, GCR).
+  EXPECT_GE(h.num_levels(), 2);
+  // The names of the setting, for command lines.
+  EXPECT_EQ(pamg::parse_symmetry("nonsymmetric"), pamg::Symmetry::nonsymmetric);
+  EXPECT_EQ(pamg::to_string(pamg::Symmetry::automatic), "auto");
+  EXPECT_THROW(pamg::parse_symmetry("yes"), pamg::Error);
+}
+
+TEST(SetupPasses, SolverValidatesOnceAndStillRejectsBadInput) {
+  // The solver validates before its equilibration and tells the hierarchy so: the hierarchy's
+  // own validation phase is then empty, and a bad matrix is still refused with its reason.
+  const pamg::CsrMatrix a = pamg::gallery::poisson2d(30, 30);
+  pamg::Params params;
+  pamg::Solver s(a.view(), params);
+  double validate_seconds = -1;
+  for (const auto& ph : s.hierarchy_info().setup_profile)
+    if (ph.name == "validate") validate_seconds = ph.seconds;
+  EXPECT_GE(validate_seconds, 0.0);
+  EXPECT_LT(validate_seconds, 1e-4);  // a phase with no pass in it
+  pamg::CsrMatrix bad = a;
+  bad.val[bad.row_ptr[5]] = std::nan("");
+  for (auto eq : {pamg::Equilibration::automatic, pamg::Equilibration::none}) {
+    params.equilibration = eq;
+    EXPECT_THROW(pamg::Solver(bad.view(), params), pamg::Error);
+  }
+}
