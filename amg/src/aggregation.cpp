@@ -195,14 +195,18 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
     }
   }
 
-  // Fixed blocks of rows, set by the parameter and never by the thread count, pair
+  // Blocks of rows, set by the parameter and the matrix and never by the thread count, pair
   // independently and in parallel: the aggregates are the same at any number of threads.
-  const index_t block = p.block_rows > 0 && p.block_rows < n ? p.block_rows : std::max<index_t>(n, 1);
-  const index_t nblocks = (n + block - 1) / block;
+  const std::vector<index_t> starts = pairing_block_starts(s, p.block_rows);
+  const auto nblocks = static_cast<index_t>(starts.size()) - 1;
+  auto block_of = [&](index_t i) {
+    return static_cast<index_t>(std::upper_bound(starts.begin(), starts.end(), i) - starts.begin()) - 1;
+  };
 
   // Strong set S_i: j with -s_ij >= beta max_k(-s_ik), s the symmetrised matrix, j in the block
   // of i. Stored as a mask over the entries of s.
   std::vector<char> strong = detail::large_vector<char>(s.col.size(), 0);
+  std::vector<index_t> m = detail::large_vector<index_t>(n, 0);
 #pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
   for (index_t i = 0; i < n; ++i) {
     double most_negative = 0;
@@ -210,36 +214,91 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
       if (s.col[k] != i) most_negative = std::min(most_negative, s.val[k]);
     if (most_negative >= 0) continue;
     const double threshold = p.strength * most_negative;
-    const index_t blo = i / block * block, bhi = std::min<index_t>(n, blo + block);
+    const index_t b = nblocks > 1 ? block_of(i) : 0;
+    const index_t blo = starts[b], bhi = starts[b + 1];
+    index_t later = 0;
     for (offset_t k = s.row_ptr[i]; k < s.row_ptr[i + 1]; ++k) {
       const index_t j = s.col[k];
-      if (j != i && s.val[k] <= threshold && !marked[j])
+      if (j != i && s.val[k] <= threshold && !marked[j]) {
         strong[k] = j >= blo && j < bhi ? kInBlock : kAcross;
+        later += j >= bhi;
+      }
     }
+    if (!marked[i]) m[i] = later;
   }
-  // m_i = number of unmarked j with i in S_j, j in the block of i. (Counting the couplings
-  // across blocks as well, so that each block would start where the unblocked pairing does,
-  // was measured worse: 2D Poisson 10^6 took 15 iterations against 11 with in-block counts and
-  // 8 unblocked.)
-  std::vector<index_t> m = detail::large_vector<index_t>(n, 0);
-#pragma omp parallel for schedule(dynamic, 1) if (nblocks > 1 && n > detail::kParallelRows)
-  for (index_t b = 0; b < nblocks; ++b) {
-    const index_t lo = b * block, hi = std::min<index_t>(n, lo + block);
-    for (index_t j = lo; j < hi; ++j) {
+  // m_i = number of unmarked j with i in S_j: j in the block of i, or j in a later block with j
+  // in S_i (counted above). The pairing works through a natural ordering from its start, so
+  // when the sequential pairing reaches a block the blocks before it are paired and those after
+  // it are not: counting the couplings to later blocks only, each block starts as the
+  // sequential pairing would meet it. With cuts between grid lines (pairing_block_starts) this
+  // gives the unblocked aggregates of the 2D 5-point matrix at 10^6 (8 iterations), where
+  // in-block counts gave 10-12, counts across both edges 15, and later-block counts with cuts
+  // at exact multiples of block_rows 11 (docs/solver.md, "Pairing in parallel row blocks").
+  // Integer counts: the same in any order, so the rows go in parallel (atomic increments when
+  // more than one thread runs).
+  int threads = 1;
+#ifdef _OPENMP
+  if (n > detail::kParallelRows) threads = omp_get_max_threads();
+#endif
+  if (threads > 1) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (index_t j = 0; j < n; ++j) {
+      if (marked[j]) continue;
+      for (offset_t k = s.row_ptr[j]; k < s.row_ptr[j + 1]; ++k)
+        if (strong[k] == kInBlock) {
+#pragma omp atomic
+          ++m[s.col[k]];
+        }
+    }
+  } else {
+    for (index_t j = 0; j < n; ++j) {
       if (marked[j]) continue;
       for (offset_t k = s.row_ptr[j]; k < s.row_ptr[j + 1]; ++k)
         if (strong[k] == kInBlock) ++m[s.col[k]];
     }
   }
 
+
   std::vector<index_t> counts(static_cast<std::size_t>(nblocks) + 1, 0);
 #pragma omp parallel for schedule(dynamic, 1) if (nblocks > 1 && n > detail::kParallelRows)
-  for (index_t b = 0; b < nblocks; ++b) {
-    const index_t lo = b * block, hi = std::min<index_t>(n, lo + block);
-    counts[b + 1] = pair_block(s, strong, marked, m, lo, hi, out.aggregate);
-  }
-  detail::number_block_aggregates(counts, block, out);
+  for (index_t b = 0; b < nblocks; ++b)
+    counts[b + 1] = pair_block(s, strong, marked, m, starts[b], starts[b + 1], out.aggregate);
+  detail::number_block_aggregates(counts, starts, out);
   return out;
+}
+
+std::vector<index_t> pairing_block_starts(const CsrView& s, index_t block_rows) {
+  const index_t n = s.rows;
+  if (block_rows <= 0 || block_rows >= n) return {0, n};
+  // crossing(r) = entries (i, j) with i < r <= j; with a symmetric pattern it grows from r to
+  // r + 1 by the entries above the diagonal in row r less those below it.
+  std::vector<index_t> crossing(static_cast<std::size_t>(n) + 1, 0);
+#pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
+  for (index_t r = 0; r < n; ++r) {
+    index_t below = 0, above = 0;
+    for (offset_t k = s.row_ptr[r]; k < s.row_ptr[r + 1]; ++k) {
+      below += s.col[k] < r;
+      above += s.col[k] > r;
+    }
+    crossing[r + 1] = above - below;
+  }
+  for (index_t r = 0; r < n; ++r) crossing[r + 1] += crossing[r];
+  std::vector<index_t> starts{0};
+  const index_t window = block_rows / 4;
+  for (long long target = block_rows; target < n; target += block_rows) {
+    const auto t = static_cast<index_t>(target);
+    const index_t lo = std::max<index_t>(starts.back() + 1, t - window);
+    const index_t hi = std::min<index_t>(n - 1, t + window);
+    index_t best = -1;
+    for (index_t r = lo; r <= hi; ++r)
+      if (best < 0 || crossing[r] < crossing[best] ||
+          (crossing[r] == crossing[best] && std::abs(r - t) < std::abs(best - t)))
+        best = r;
+    if (best > starts.back()) starts.push_back(best);
+  }
+  if (n - starts.back() < block_rows / 2 && starts.size() > 1) starts.back() = n;  // no sliver
+  else starts.push_back(n);
+  return starts;
 }
 
 Aggregates compose(const Aggregates& first, const Aggregates& second) {

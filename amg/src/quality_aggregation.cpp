@@ -99,13 +99,12 @@ Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, boo
     if (exclude_dominant && diag[i] >= p.diagonal_dominance * off) marked[i] = 1;
   }
 
-  const index_t block =
-      p.block_rows > 0 && p.block_rows < n ? p.block_rows : std::max<index_t>(n, 1);
-  const index_t nblocks = (n + block - 1) / block;
+  const std::vector<index_t> starts = pairing_block_starts(s, p.block_rows);
+  const auto nblocks = static_cast<index_t>(starts.size()) - 1;
   std::vector<index_t> counts(static_cast<std::size_t>(nblocks) + 1, 0);
 #pragma omp parallel for schedule(dynamic, 1) if (nblocks > 1 && n > detail::kParallelRows)
   for (index_t b = 0; b < nblocks; ++b) {
-    const index_t lo = b * block, hi = std::min<index_t>(n, lo + block);
+    const index_t lo = starts[b], hi = starts[b + 1];
     index_t count = 0;
     // Natural order, as AGMG: every row before i is marked, so a partner always comes after
     // i and the aggregates are numbered in the order of their first row.
@@ -132,7 +131,7 @@ Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, boo
     }
     counts[b + 1] = count;
   }
-  detail::number_block_aggregates(counts, block, out);
+  detail::number_block_aggregates(counts, starts, out);
   return out;
 }
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -8,6 +9,7 @@
 #include "pamg/aggregation.hpp"
 #include "pamg/error.hpp"
 #include "pamg/gallery.hpp"
+#include "pamg/hierarchy.hpp"
 
 namespace {
 
@@ -152,12 +154,17 @@ TEST(Aggregation, BlockedPairingIsTheSameAtOneAndTwoThreads) {
   EXPECT_EQ(one.count, two.count);
   EXPECT_EQ(one.aggregate, two.aggregate);
   check_partition(one, a.rows, 2);
-  std::vector<pamg::index_t> block_of(one.count, -1);
+  const std::vector<pamg::index_t> starts = pamg::pairing_block_starts(a.view(), p.block_rows);
+  ASSERT_GE(starts.size(), 5u);  // four or five blocks (a last sliver joins its neighbour)
+  auto block = [&](pamg::index_t i) {
+    return std::upper_bound(starts.begin(), starts.end(), i) - starts.begin() - 1;
+  };
+  std::vector<std::ptrdiff_t> block_of(one.count, -1);
   for (pamg::index_t i = 0; i < a.rows; ++i) {
     const pamg::index_t c = one.aggregate[i];
     if (c < 0) continue;
-    if (block_of[c] < 0) block_of[c] = i / p.block_rows;
-    EXPECT_EQ(block_of[c], i / p.block_rows) << "aggregate " << c << " crosses a block edge";
+    if (block_of[c] < 0) block_of[c] = block(i);
+    EXPECT_EQ(block_of[c], block(i)) << "aggregate " << c << " crosses a block edge";
   }
   // Aggregates are numbered in the order of their first row, as without blocks.
   pamg::index_t last = -1;
@@ -171,10 +178,69 @@ TEST(Aggregation, BlockedPairingIsTheSameAtOneAndTwoThreads) {
 TEST(Aggregation, OneBlockIsTheUnblockedPairing) {
   const pamg::CsrMatrix a = random_matrix(5000, 3, true);
   pamg::AggregationParams whole, one_block;
+  whole.block_rows = 0;
   one_block.block_rows = a.rows;
   const auto x = pamg::pairwise_aggregation(a.view(), whole, true, true);
   const auto y = pamg::pairwise_aggregation(a.view(), one_block, true, true);
   EXPECT_EQ(x.aggregate, y.aggregate);
   one_block.block_rows = -1;
   EXPECT_THROW(pamg::pairwise_aggregation(a.view(), one_block, true, true), pamg::Error);
+}
+
+TEST(Aggregation, BlockCutsFallBetweenGridLines) {
+  // A 5-point grid in natural order: the fewest couplings cross a cut at the start of a grid
+  // line (nx of them, against nx + 1 inside a line), so every cut lands on a multiple of nx,
+  // within a quarter block of its target; the blocks cover the rows in order.
+  const pamg::index_t nx = 317;
+  const pamg::CsrMatrix a = pamg::gallery::poisson2d(nx, 300);
+  const pamg::index_t block = 20000;
+  const std::vector<pamg::index_t> starts = pamg::pairing_block_starts(a.view(), block);
+  ASSERT_GE(starts.size(), 3u);
+  EXPECT_EQ(starts.front(), 0);
+  EXPECT_EQ(starts.back(), a.rows);
+  for (std::size_t b = 1; b + 1 < starts.size(); ++b) {
+    EXPECT_EQ(starts[b] % nx, 0) << "cut " << b << " at row " << starts[b];
+    EXPECT_LE(std::abs(starts[b] - static_cast<pamg::index_t>(b) * block), block / 4);
+    EXPECT_GT(starts[b], starts[b - 1]);
+  }
+  EXPECT_EQ(pamg::pairing_block_starts(a.view(), 0), (std::vector<pamg::index_t>{0, a.rows}));
+  EXPECT_EQ(pamg::pairing_block_starts(a.view(), a.rows),
+            (std::vector<pamg::index_t>{0, a.rows}));
+}
+
+TEST(Aggregation, BlocksPairAGridAsTheSequentialPairingDoes) {
+  // Each block counts its couplings to later blocks, as the sequential pairing sees them when
+  // it reaches the block; with the cuts between grid lines the first pass on a 5-point grid is
+  // the sequential one, row for row (at 10^6 rows: 8 iterations with and without blocks, where
+  // the earlier in-block counts gave 10-12).
+  const pamg::CsrMatrix a = pamg::gallery::poisson2d(400, 400);
+  pamg::AggregationParams seq, blocked;
+  seq.block_rows = 0;
+  blocked.block_rows = 20000;
+  const pamg::Aggregates x = pamg::pairwise_aggregation(a.view(), seq, true, true);
+  const pamg::Aggregates y = pamg::pairwise_aggregation(a.view(), blocked, true, true);
+  EXPECT_EQ(x.count, y.count);
+  EXPECT_EQ(x.aggregate, y.aggregate);
+}
+
+TEST(Aggregation, DefaultHierarchyIsTheSameAtOneAndTwoThreads) {
+  // The default blocks (AggregationParams::block_rows) on a matrix large enough for several of
+  // them and for the parallel loops: every level's aggregates and matrices agree bit for bit.
+  const pamg::CsrMatrix a = pamg::gallery::perturbed_poisson2d(420, 420, 0.4, 5);
+  pamg::HierarchyParams p;
+  ASSERT_GT(p.aggregation.block_rows, 0);
+  ASSERT_GT(a.rows, 2 * p.aggregation.block_rows);
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const pamg::Hierarchy one(a.view(), p);
+  omp_set_num_threads(2);
+  const pamg::Hierarchy two(a.view(), p);
+  omp_set_num_threads(saved);
+  ASSERT_EQ(one.num_levels(), two.num_levels());
+  ASSERT_GE(one.num_levels(), 3);
+  for (int k = 0; k < one.num_levels(); ++k) {
+    EXPECT_EQ(one.level(k).to_coarse.aggregate, two.level(k).to_coarse.aggregate) << "level " << k;
+    EXPECT_EQ(one.level(k).a.col, two.level(k).a.col) << "level " << k;
+    EXPECT_EQ(one.level(k).a.val, two.level(k).a.val) << "level " << k;
+  }
 }

@@ -164,10 +164,14 @@ TEST(QualityAggregation, BlocksGiveTheSameAggregatesAtOneAndTwoThreads) {
   omp_set_num_threads(saved);
   EXPECT_EQ(one.count, two.count);
   EXPECT_EQ(one.aggregate, two.aggregate);
+  const std::vector<pamg::index_t> starts = pamg::pairing_block_starts(a.view(), p.block_rows);
+  auto block = [&](pamg::index_t i) {
+    return std::upper_bound(starts.begin(), starts.end(), i) - starts.begin();
+  };
   for (pamg::index_t i = 0; i < a.rows; ++i)
     for (pamg::offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) {
       if (one.aggregate[i] == one.aggregate[a.col[k]]) {
-        EXPECT_EQ(i / p.block_rows, a.col[k] / p.block_rows) << "pair across a block edge";
+        EXPECT_EQ(block(i), block(a.col[k])) << "pair across a block edge";
       }
     }
 }

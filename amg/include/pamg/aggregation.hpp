@@ -25,6 +25,14 @@ struct Aggregates {
 Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
                                 bool exclude_dominant, bool symmetric);
 
+// The row blocks of the parallel pairing (AggregationParams::block_rows): starts[b] is the first
+// row of block b, starts.back() = rows. block_rows = 0 or >= rows: one block. Otherwise each cut
+// is placed within block_rows / 4 of its multiple of block_rows where the fewest entries of S
+// (a matrix of symmetric pattern, the one paired) couple rows before it to rows after it,
+// nearest the multiple among equals: a natural grid ordering is then cut between grid lines or
+// planes, and each block pairs as a subdomain would, without a seam through its aggregates.
+std::vector<index_t> pairing_block_starts(const CsrView& s, index_t block_rows);
+
 // The symmetric part (A + A^T)/2, rows sorted by column.
 CsrMatrix symmetric_part(const CsrView& a);
 

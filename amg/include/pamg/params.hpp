@@ -57,9 +57,10 @@ struct AggregationParams {
   double strength = 0.25;          // beta: j is a strong neighbour of i if -a_ij >= beta max_k(-a_ik)
   double diagonal_dominance = 5.0;  // rows with a_ii >= this * sum_j |a_ij| stay out of aggregation
   int passes = 2;                  // pairwise passes per level (2 = double pairwise, aggregates <= 4)
-  int block_rows = 0;              // > 0: rows pair only inside fixed blocks of this many rows,
-                                   // which pair in parallel (same aggregates at any thread count);
-                                   // 0: one block
+  int block_rows = 65536;          // > 0: rows pair only inside blocks of about this many rows
+                                   // (cut where the fewest couplings cross, within a quarter of
+                                   // it), which pair in parallel: the same aggregates at any
+                                   // thread count; 0: one block, the sequential pairing
 };
 
 struct HierarchyParams {
