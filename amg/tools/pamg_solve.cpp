@@ -231,7 +231,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--pairing-block-rows", o.pairing_block_rows,
-                 "PA-AMG: pair inside fixed blocks of this many rows, in parallel (0: one block)")
+                 "PA-AMG: pair inside blocks of about this many rows, in parallel (0: one block)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--aggregation", o.aggregation,
