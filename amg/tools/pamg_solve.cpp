@@ -46,6 +46,7 @@ struct Options {
   double strength = pamg::AggregationParams{}.strength;
   int pairing_block_rows = pamg::AggregationParams{}.block_rows;
   std::string aggregation{pamg::to_string(pamg::AggregationParams{}.kind)};
+  std::string symmetry{pamg::to_string(pamg::HierarchyParams{}.symmetry)};
   double quality_bound = pamg::AggregationParams{}.quality_bound;
   std::string cycle_precision = "single";
   bool json = false;
@@ -126,6 +127,7 @@ int run(const Options& o) {
   params.hierarchy.aggregation.strength = o.strength;
   params.hierarchy.aggregation.block_rows = o.pairing_block_rows;
   params.hierarchy.aggregation.kind = pamg::parse_aggregation(o.aggregation);
+  params.hierarchy.symmetry = pamg::parse_symmetry(o.symmetry);
   params.hierarchy.aggregation.quality_bound = o.quality_bound;
   params.hierarchy.single_precision_cycle = o.cycle_precision == "single";
   params.verbosity = o.verbosity;
@@ -234,6 +236,11 @@ int main(int argc, char** argv) {
                  "PA-AMG: pair inside blocks of about this many rows, in parallel (0: one block)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--symmetry", o.symmetry,
+                 "PA-AMG: whether A is symmetric (auto: tested once at setup; symmetric or "
+                 "nonsymmetric: taken as said, no test)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "symmetric", "nonsymmetric"}));
   app.add_option("--aggregation", o.aggregation,
                  "PA-AMG: pairwise (strongest coupling) or quality (Napov-Notay: pairs of quality "
                  "below --quality-bound only)")

@@ -33,6 +33,9 @@ pamg_tool_test(converges_json 0 ARGS ${_dir}/poisson.mtx --json JSON_CONVERGED t
 pamg_tool_test(converges_rhs_fcg 0 ARGS ${_dir}/poisson.mtx --rhs ${_dir}/poisson_b.mtx --solver fcg
   --tol 1e-10 --threads 2 --json JSON_CONVERGED true)
 pamg_tool_test(converges_text 0 ARGS ${_dir}/poisson.mtx --precond direct)
+pamg_tool_test(symmetry_declared 0 ARGS ${_dir}/poisson.mtx --symmetry symmetric --json
+  JSON_CONVERGED true)
+pamg_tool_test(bad_symmetry 2 ARGS ${_dir}/poisson.mtx --symmetry yes STDERR_REGEX "symmetry")
 pamg_tool_test(max_iter_not_converged 1 ARGS ${_dir}/poisson.mtx --max-iter 1 --tol 1e-14 --json
   JSON_CONVERGED false)
 pamg_tool_test(malformed_file 2 ARGS ${_dir}/bad.mtx STDERR_REGEX "bad\\.mtx:5: .*row index 0 out of range 1\\.\\.3")
