@@ -146,10 +146,12 @@ FlowStepInfo FlowSolver<D>::step() {
     for (auto j : nbr.of(i))
       if (j < n && surface_[static_cast<std::size_t>(j)]) near_surface[static_cast<std::size_t>(i)] = 1;
   auto density = density_source(number_density, near_surface, n0_, P.density_relaxation, P.rho, dt);
-  if (info.surface == 0) {
-    // No free surface: the liquid's volume is fixed by the walls, and an all-Neumann PPE takes
-    // only a source of zero mean (anything else piles up at the particle that fixes the
-    // constant). The density term then only redistributes: its mean is removed.
+  const bool has_outlet = std::find(outlet_.begin(), outlet_.end(), std::uint8_t{1}) != outlet_.end();
+  if (info.surface == 0 && !has_outlet) {
+    // No free surface and no outlet: the liquid's volume is fixed by the walls, and an
+    // all-Neumann PPE takes only a source of zero mean (anything else piles up at the particle
+    // that fixes the constant). The density term then only redistributes: its mean is removed.
+    // (A pressure outlet lets the volume change, so there the term restores it.)
     double mean = 0.0;
     long long count = 0;
     for (std::size_t i = 0; i < un; ++i)
@@ -173,7 +175,10 @@ FlowStepInfo FlowSolver<D>::step() {
       const Vec<D>& uj = j < un ? ustar[j] : um[j - un];
       div += c.gradient[static_cast<std::size_t>(q)].dot(uj - ustar[si]);
     }
-    rhs[si] = -(P.rho / dt) * div + density[si];
+    // A prescribed particle's velocity is not corrected, so its row has no source: its pressure
+    // only continues the field for the neighbours' gradients (an inflow buffer: Laplace p = 0).
+    const bool given = !prescribed_.empty() && prescribed_[si];
+    rhs[si] = given ? 0.0 : -(P.rho / dt) * div + density[si];
     if (!surface_[si] && !near_surface[si])
       info.density_error = std::max(info.density_error, std::abs(number_density[si] - n0_) / n0_);
   }

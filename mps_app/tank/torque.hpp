@@ -5,6 +5,7 @@
 //   tau = sum over the polygons of  integral ((x - c) x t) . e_axis dS,
 //   P = 2 pi N tau_drive,  Np = P / (rho N^3 D^5).
 //
+// Computed by flow::wall_stress (flow/wall_stress.hpp), which this forwards to.
 // The wall values come from the liquid particles in front of each quadrature point x_w that
 // can see it (line of sight through the polygon index), by weighted least squares, weight
 // (1 - r/radius)^2:

@@ -11,5 +11,7 @@ void add_poiseuille_command(CLI::App& verify);
 void add_hydrostatic_command(CLI::App& verify);
 // verify/thin_plate_command.cpp
 void add_thin_plate_command(CLI::App& verify);
+// verify/cylinder_command.cpp
+void add_cylinder_command(CLI::App& verify);
 
 }  // namespace pamg::mps::verify

@@ -44,6 +44,18 @@ inline bool contains(const std::vector<index_t>& v, index_t p) {
   return std::find(v.begin(), v.end(), p) != v.end();
 }
 
+// Polygons of one wall whose normals differ by less than about 45 degrees are one smooth wall
+// for the line of sight to a mirror (see filter_visible).
+constexpr double kSmoothWall = 0.7;
+
+template <int D>
+bool continues_wall(const Walls<D>& w, index_t p, const Mirror<D>& m, std::span<const index_t> through) {
+  if (m.kind == MirrorKind::face_face || w.body_of_polygon(p) != m.body) return false;
+  for (index_t f : through)
+    if (w.normal(p).dot(w.normal(f)) >= kSmoothWall) return true;
+  return false;
+}
+
 }  // namespace
 
 template <int D>
@@ -104,13 +116,23 @@ void MirrorWalls<D>::generate(std::span<const Vec<D>> x, std::vector<Mirror<D>>&
         first.push_back(emit(MirrorKind::face, q.polygon, xs - 2.0 * q.sd * nn, I - 2.0 * nn * nn.transpose(),
                              w.body_of_polygon(q.polygon)));
       }
+      // An edge or vertex is x's element only where every polygon around it that x is in front
+      // of has it as its nearest element. On a convex curved wall (a cylinder of many facets)
+      // a facet two or more away from x's own has its nearest vertex at the far end of the
+      // facet between: that vertex is not x's, and its point mirror would be a spurious one
+      // (tens per particle near a 512-sided cylinder before this rule).
+      auto nearest_is = [&](index_t p, ElementKind kind, index_t element) {
+        for (const auto& q : near)
+          if (q.polygon == p) return q.c.kind == kind && q.c.element == element;
+        return true;  // not in front of p (or beyond its reach): p has no say
+      };
       // Edges (3D): none of the polygons at the edge has x in its face region.
       std::sort(edges.begin(), edges.end(), [](auto& a, auto& b) { return a.first < b.first; });
       for (std::size_t k = 0; k < edges.size(); ++k) {
         if (k > 0 && edges[k].first == edges[k - 1].first) continue;
         const index_t e = edges[k].first;
         bool shadowed = false;
-        for (index_t p : w.edge_polygons(e)) shadowed = shadowed || contains(face_poly, p);
+        for (index_t p : w.edge_polygons(e)) shadowed = shadowed || contains(face_poly, p) || !nearest_is(p, ElementKind::edge, e);
         if (shadowed || (line_of_sight_ && !index_.visible(xs, short_of<D>(edges[k].second, xs)))) continue;
         const auto& ep = w.edge_points(e);
         const Vec<D> t = (w.points()[ep[1]] - w.points()[ep[0]]).normalized();
@@ -123,7 +145,8 @@ void MirrorWalls<D>::generate(std::span<const Vec<D>> x, std::vector<Mirror<D>>&
         if (k > 0 && vertices[k].first == vertices[k - 1].first) continue;
         const index_t v = vertices[k].first;
         bool shadowed = false;
-        for (index_t p : w.point_polygons(v)) shadowed = shadowed || contains(face_poly, p);
+        for (index_t p : w.point_polygons(v))
+          shadowed = shadowed || contains(face_poly, p) || !nearest_is(p, ElementKind::vertex, v);
         for (const auto& e : edges) {
           const auto& ep = w.edge_points(e.first);
           shadowed = shadowed || ep[0] == v || ep[1] == v;
@@ -247,8 +270,19 @@ offset_t MirrorWalls<D>::filter_visible(std::span<const Vec<D>> all, index_t flu
           for (const auto& b : blockers)
             if (ok && b.n.dot(xj) - b.offset <= 0.0 && crosses_front_to_back<D>(w, b.p, xi, xj)) {
               if (std::find(thr.begin(), thr.end(), b.p) == thr.end()) {
-                ok = false;
-                break;
+                // Through another facet of the same curved wall (a cylinder of many facets):
+                // the mirror's own facet is a few facets round, and the line from x meets the
+                // wall before it. Seen through the continuation of its wall, like a mirror of a
+                // plane wall; a thin plate's other face or a wall at a corner (normals apart by
+                // more than kSmoothWall) still hides it. Without this, a particle saw a
+                // varying part of its neighbours' mirrors on a cylinder, and the pressure
+                // noise on it was ten times larger (docs/verification.md, the cylinder).
+                if (!continues_wall(w, b.p, mj, thr)) {
+                  ok = false;
+                  break;
+                }
+                seen = true;
+                continue;
               }
               // Unfolded, the line of sight goes on from the wall to the source: a wall between
               // them (a plate standing on this wall) hides the mirror.
