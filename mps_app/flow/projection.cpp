@@ -53,6 +53,13 @@ void FlowSolver<D>::reset_particles(std::vector<Vec<D>> x, std::vector<Vec<D>> u
 }
 
 template <int D>
+void FlowSolver<D>::reset_particles(std::vector<Vec<D>> x, std::vector<Vec<D>> u, std::vector<double> p) {
+  if (p.size() != x.size()) throw Error("flow: positions and pressures differ in size");
+  reset_particles(std::move(x), std::move(u));
+  p_ = std::move(p);
+}
+
+template <int D>
 FlowStepInfo FlowSolver<D>::step() {
   const auto t_step = Clock::now();
   FlowStepInfo info;
@@ -215,6 +222,8 @@ FlowStepInfo FlowSolver<D>::step() {
     if (prescribed_.empty() || !prescribed_[i]) u_[i] = ustar[i] - (dt / P.rho) * grad[i] + dt * P.gravity;
     umax = std::max(umax, u_[i].norm());
   }
+  ustar_ = ustar;
+  xstar_ = x_;
   for (std::size_t i = 0; i < un; ++i) x_[i] += dt * u_[i];
   if (P.shifting > 0.0 && umax > 0.0) {
     // Xu et al. 2009: dr_i = beta rbar_i^2 U_max dt sum_j r_ij / |r_ij|^3 (fluid and mirrors).

@@ -90,13 +90,21 @@ class FlowSolver {
   void set_prescribed(std::vector<std::uint8_t> prescribed) { prescribed_ = std::move(prescribed); }
   // Fluid particles whose pressure is fixed at 0 (an outflow), in addition to the surface.
   void set_pressure_outlet(std::vector<std::uint8_t> outlet) { outlet_ = std::move(outlet); }
-  // Replaces the particle arrays (after the caller inserted or removed particles).
+  // Replaces the particle arrays (after the caller inserted or removed particles). Without p
+  // the pressures are kept by index (only the next solve's initial guess).
   void reset_particles(std::vector<Vec<D>> x, std::vector<Vec<D>> u);
+  void reset_particles(std::vector<Vec<D>> x, std::vector<Vec<D>> u, std::vector<double> p);
+  // The last step's predicted velocity u* (after the viscous solve, before the projection), at
+  // the positions before the move. It is the field that satisfies the no-slip condition through
+  // the mirrors: the projection then adds -dt grad p / rho, which has a tangential part at the
+  // wall (an O(dt) slip). Wall shear stresses are taken from it (verify cylinder).
+  const std::vector<Vec<D>>& predicted() const { return ustar_; }
+  const std::vector<Vec<D>>& predicted_positions() const { return xstar_; }
 
  private:
   particles::MirrorWalls<D> mirrors_;
   FlowParams<D> params_;
-  std::vector<Vec<D>> x_, u_;
+  std::vector<Vec<D>> x_, u_, ustar_, xstar_;
   std::vector<double> p_;
   std::vector<std::uint8_t> surface_, prescribed_, outlet_;
   double n0_ = 0.0, lambda0_ = 0.0;

@@ -103,6 +103,7 @@ CylinderResult run_cylinder(const CylinderParams& p) {
   r.resolution = p.resolution;
   r.l0 = l0;
   r.dt = fp.dt;
+  r.initial_particles = static_cast<long long>(x.size());
   const auto steps = static_cast<long long>(std::ceil(p.end_time / fp.dt - 1e-9));
   const double t_avg = p.end_time - p.average;
   double sum_cd = 0.0, sum_cd2 = 0.0, sum_cl = 0.0, sum_dp = 0.0, skipped = 0.0;
@@ -117,11 +118,17 @@ CylinderResult run_cylinder(const CylinderParams& p) {
     u = solver.velocities();
     std::vector<double> pr = solver.pressures();
 
-    // The force first, on the particles the step produced.
-    const auto f = flow::wall_stress<2>(walls, cylinder, x, u, pr, wo);
+    // The force first, at the positions the step solved on (the PPE's and the viscous solve's,
+    // before the move). The viscous stress from the predicted velocity u*, where the no-slip
+    // condition holds; the projected u slips along the wall by dt grad_t p / rho, which the fit
+    // (zero at the wall) reads as shear: from u, C_D grew with dt (5.44 at cfl 0.2, 5.97 at
+    // 0.4, 8 across) while dP did not change.
+    const auto& xs = solver.predicted_positions();
+    const auto& us = p.stress_from_predicted ? solver.predicted() : u;
+    const auto f = flow::wall_stress<2>(walls, cylinder, xs, us, pr, wo);
     double pf = 0.0, pb = 0.0;
-    const bool front = flow::wall_pressure<2>(walls, V2(kCentre[0] - r_cyl, kCentre[1]), V2(-1.0, 0.0), x, pr, wo, pf);
-    const bool back = flow::wall_pressure<2>(walls, V2(kCentre[0] + r_cyl, kCentre[1]), V2(1.0, 0.0), x, pr, wo, pb);
+    const bool front = flow::wall_pressure<2>(walls, V2(kCentre[0] - r_cyl, kCentre[1]), V2(-1.0, 0.0), xs, pr, wo, pf);
+    const bool back = flow::wall_pressure<2>(walls, V2(kCentre[0] + r_cyl, kCentre[1]), V2(1.0, 0.0), xs, pr, wo, pb);
     const double t = solver.time();
     const CylinderSample sample{t, scale * f.force[0], scale * f.force[1],
                                 front && back ? pf - pb : std::nan("")};
@@ -140,6 +147,7 @@ CylinderResult run_cylinder(const CylinderParams& p) {
     // removal past the end; anything inside the cylinder or outside the channel is removed
     // and counted (it should not happen: the walls are no-slip).
     std::vector<V2> nx, nu;
+    std::vector<double> np;
     nx.reserve(x.size() + ny);
     nu.reserve(x.size() + ny);
     const auto& was = prescribed;
@@ -154,15 +162,17 @@ CylinderResult run_cylinder(const CylinderParams& p) {
       if (xi[0] < 0.0) ui = V2(inflow(xi[1]), 0.0);
       nx.push_back(xi);
       nu.push_back(ui);
+      np.push_back(pr[i]);
       if (was[i] && !outlet[i] && xi[0] >= 0.0) {  // left the inflow buffer
         nx.emplace_back(xi[0] - nb * l0, xi[1]);
         nu.emplace_back(inflow(xi[1]), 0.0);
+        np.push_back(pr[i]);
       }
     }
     x = std::move(nx);
     u = std::move(nu);
     roles(x, prescribed, outlet);
-    solver.reset_particles(x, u);
+    solver.reset_particles(x, u, std::move(np));
     solver.set_prescribed(prescribed);
     solver.set_pressure_outlet(outlet);
   }

@@ -32,6 +32,7 @@ struct CylinderParams {
   double shifting = 0.02;   // Xu shifting coefficient (0: off)
   int buffer = 0;           // inflow/outflow buffer columns (0: ceil(radius) + 1)
   double density_relaxation = 0.02;  // gamma of the PPE's density term (flow/ppe_rows.hpp)
+  bool stress_from_predicted = true;  // viscous wall stress from u* (false: from the projected u)
   bool line_of_sight = true;  // false: the plain mirror method
   std::string backend = "pa-amg";
   bool verbose = false;     // a line per 10 % of the run on stdout
@@ -46,6 +47,7 @@ struct CylinderResult {
   double l0 = 0.0;
   double dt = 0.0;
   long long particles = 0;   // at the end (fluid + buffers)
+  long long initial_particles = 0;
   long long steps = 0;
   long long escaped = 0;     // particles removed from inside the cylinder or outside the channel
   double cd = 0.0, cl = 0.0, dp = 0.0;  // means over the averaging window

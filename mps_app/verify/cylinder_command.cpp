@@ -123,6 +123,7 @@ void add_cylinder_command(CLI::App& verify) {
   c->add_option("--backend", q.backend, "linear solver backend");
   c->add_option("--density-relaxation", q.density_relaxation, "gamma of the PPE's density term (0: off)")
       ->check(CLI::Range(0.0, 1.0));
+  c->add_flag("!--projected-stress", q.stress_from_predicted, "viscous wall stress from the projected velocity, not u*");
   c->add_flag("!--no-line-of-sight", q.line_of_sight, "the plain mirror method (no visibility test)");
   c->add_flag("--verbose", q.verbose, "progress every 10 % of a run");
   c->add_flag("--no-plot", o->no_plot, "print the chart command instead of running it");
