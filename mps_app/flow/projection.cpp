@@ -153,12 +153,11 @@ FlowStepInfo FlowSolver<D>::step() {
     for (auto j : nbr.of(i))
       if (j < n && surface_[static_cast<std::size_t>(j)]) near_surface[static_cast<std::size_t>(i)] = 1;
   auto density = density_source(number_density, near_surface, n0_, P.density_relaxation, P.rho, dt);
-  const bool has_outlet = std::find(outlet_.begin(), outlet_.end(), std::uint8_t{1}) != outlet_.end();
-  if (info.surface == 0 && !has_outlet) {
-    // No free surface and no outlet: the liquid's volume is fixed by the walls, and an
-    // all-Neumann PPE takes only a source of zero mean (anything else piles up at the particle
-    // that fixes the constant). The density term then only redistributes: its mean is removed.
-    // (A pressure outlet lets the volume change, so there the term restores it.)
+  if (info.surface == 0 && P.closed_volume) {
+    // No free surface: the liquid's volume is fixed by the walls, and an all-Neumann PPE takes
+    // only a source of zero mean (anything else piles up at the particle that fixes the
+    // constant). The density term then only redistributes: its mean is removed. (Through an
+    // outflow the volume may change: closed_volume = false keeps the mean.)
     double mean = 0.0;
     long long count = 0;
     for (std::size_t i = 0; i < un; ++i)

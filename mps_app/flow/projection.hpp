@@ -44,6 +44,10 @@ struct FlowParams {
                                  // Off by default: with mirrors n != n0 on a lattice at 3D
                                  // corners and plate tips, so it moves states that are exact
                                  // without it (docs/verification.md)
+  bool closed_volume = true;     // without a free surface: the walls fix the volume (a closed
+                                 // tank, its pressure fixed at one reference particle), so the
+                                 // density term's mean is removed; false: an outflow (verify
+                                 // cylinder) lets the volume change and the mean is kept
   bool ppe_guard = true;         // replace PPE rows without a positive diagonal (corners) by the
                                  // MPS row; false: throw naming the particle
   particles::VelocityBc wall_bc = particles::VelocityBc::no_slip;

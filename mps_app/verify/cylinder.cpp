@@ -71,6 +71,7 @@ CylinderResult run_cylinder(const CylinderParams& p) {
   fp.nu = kNu;
   fp.dt = p.cfl * l0 / kUmax;
   fp.free_surface = false;
+  fp.closed_volume = false;  // the pressure outlet lets the density term restore the volume
   fp.shifting = p.shifting;
   fp.line_of_sight = p.line_of_sight;
   fp.density_relaxation = p.density_relaxation;

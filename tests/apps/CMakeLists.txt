@@ -49,6 +49,12 @@ add_test(NAME apps.verify_poiseuille_cli
   COMMAND pamg-mps verify poiseuille --resolution 6 --no-plot --out ${CMAKE_CURRENT_BINARY_DIR}/verify_poiseuille)
 set_tests_properties(apps.verify_poiseuille_cli PROPERTIES LABELS apps TIMEOUT 120
   PASS_REGULAR_EXPRESSION "observed order [0-9.]+" ENVIRONMENT "OMP_NUM_THREADS=1")
+# verify cylinder through the command line, short (issue 9): the summary line and summary.json.
+add_test(NAME apps.verify_cylinder_cli
+  COMMAND pamg-mps verify cylinder --resolution 8 --length 0.6 --end-time 0.3 --average 0.1 --no-plot
+          --out ${CMAKE_CURRENT_BINARY_DIR}/verify_cylinder)
+set_tests_properties(apps.verify_cylinder_cli PROPERTIES LABELS apps TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "resolution +8: [0-9]+ particles, [0-9]+ steps, C_D [0-9.]+" ENVIRONMENT "OMP_NUM_THREADS=1")
 add_test(NAME apps.verify_hydrostatic_cli
   COMMAND pamg-mps verify hydrostatic --resolution 8 --end-time 0.2 --no-plot
           --out ${CMAKE_CURRENT_BINARY_DIR}/verify_hydrostatic)

@@ -273,3 +273,47 @@ TEST(Mirrors, LsmpsExactNextToWallsAndInCorners2d) {
 }
 
 TEST(Mirrors, LsmpsExactNextToWallsAndInCorners3d) { check_lsmps_with_mirrors<3>(0.1); }
+
+// A convex curved wall (a cylinder of 64 facets, radius 1, radius of the mirrors 0.3): a particle
+// near it gets one mirror, through its own facet or vertex, not a point mirror through every
+// vertex a few facets round (which the per-polygon nearest element gave), and its neighbours'
+// mirrors made through other facets are seen through the facets between (line of sight over a
+// smooth wall): on a convex body the line of sight hides no mirror.
+TEST(Mirrors, ConvexCurvedWallGivesOneMirrorPerParticleAllSeen) {
+  pp::Walls<2> w;
+  pp::add_cylinder<2>(w, pp::Vec<2>(0.0, 0.0), 1.0, 64, false);
+  const double re = 0.3;
+  for (double a : {0.0, 0.05, 0.3, 1.0}) {
+    const pp::Vec<2> x(1.08 * std::cos(a), 1.08 * std::sin(a));
+    const auto m = mirrors_of<2>(w, x, re);
+    ASSERT_EQ(m.size(), 1u) << "angle " << a;
+    // Close to the reflection through the circle: 2 r_wall - r along the radius.
+    EXPECT_NEAR((m[0].position - x.normalized() * 0.92).norm(), 0.0, 0.01) << "angle " << a;
+  }
+  std::vector<pp::Vec<2>> x;  // a ring of particles 0.05 outside
+  for (int k = 0; k < 200; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 200;
+    x.emplace_back(1.05 * std::cos(a), 1.05 * std::sin(a));
+  }
+  std::vector<pp::Mirror<2>> mirrors;
+  pp::MirrorWalls<2>(w, re).generate(x, mirrors);
+  ASSERT_EQ(mirrors.size(), x.size());
+  auto image_neighbours = [&](bool line_of_sight) {
+    pp::MirrorWalls<2> walls(w, re);
+    walls.set_line_of_sight(line_of_sight);
+    pp::NeighborSearch<2> search(re);
+    std::vector<pp::Vec<2>> all;
+    pp::NeighborList nbr;
+    walls.neighbors(x, mirrors, search, all, nbr);
+    const auto n = static_cast<pamg::index_t>(x.size());
+    std::vector<int> images(x.size(), 0);
+    for (pamg::index_t i = 0; i < n; ++i)
+      for (auto j : nbr.of(i)) images[static_cast<std::size_t>(i)] += j >= n;
+    return images;
+  };
+  const auto seen = image_neighbours(true), plain = image_neighbours(false);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    EXPECT_GE(plain[i], 10) << "particle " << i;
+    EXPECT_EQ(seen[i], plain[i]) << "particle " << i;
+  }
+}
