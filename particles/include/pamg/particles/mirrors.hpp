@@ -4,8 +4,10 @@
 // For a fluid particle x within `radius` of a wall polygon and in front of it, the element of
 // the polygon nearest to x decides the mirror: the face's interior -> reflection through its
 // plane; an edge (3D) -> through its line; a vertex -> through the point. An edge or vertex
-// mirror is made only where no polygon around that element has x in its face region (so a
-// convex corner gets one mirror per particle, an inner corner two face mirrors). Where a face
+// mirror is made only where no polygon around that element has x in its face region and the
+// element is the nearest one of every polygon around it that x is in front of (so a convex
+// corner gets one mirror per particle, an inner corner two face mirrors, and a convex curved
+// wall of many facets one mirror, not a point mirror per vertex a few facets round). Where a face
 // mirror lies in front of another face near x, that face reflects it once more (face of face:
 // fills the inner corner); a mirror is never made through three or more elements. Every
 // mirror needs x to see the element (the segment to it crosses no wall).
@@ -13,7 +15,8 @@
 // Neighbours: fluid-fluid pairs must see each other; a fluid particle sees a mirror only
 // through the mirror's own wall polygons (the segment crosses one of them front to back and no
 // other polygon), which drops mirrors seen from the wrong side of a thin plate or past the end
-// of a face.
+// of a face. A polygon of the mirror's own body whose normal is within about 45 degrees of the
+// mirror's polygons counts as its wall too (a curved wall's neighbouring facets).
 #include <array>
 #include <span>
 #include <vector>
