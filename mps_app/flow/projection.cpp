@@ -53,6 +53,13 @@ void FlowSolver<D>::reset_particles(std::vector<Vec<D>> x, std::vector<Vec<D>> u
 }
 
 template <int D>
+void FlowSolver<D>::reset_particles(std::vector<Vec<D>> x, std::vector<Vec<D>> u, std::vector<double> p) {
+  if (p.size() != x.size()) throw Error("flow: positions and pressures differ in size");
+  reset_particles(std::move(x), std::move(u));
+  p_ = std::move(p);
+}
+
+template <int D>
 FlowStepInfo FlowSolver<D>::step() {
   const auto t_step = Clock::now();
   FlowStepInfo info;
@@ -146,10 +153,11 @@ FlowStepInfo FlowSolver<D>::step() {
     for (auto j : nbr.of(i))
       if (j < n && surface_[static_cast<std::size_t>(j)]) near_surface[static_cast<std::size_t>(i)] = 1;
   auto density = density_source(number_density, near_surface, n0_, P.density_relaxation, P.rho, dt);
-  if (info.surface == 0) {
+  if (info.surface == 0 && P.closed_volume) {
     // No free surface: the liquid's volume is fixed by the walls, and an all-Neumann PPE takes
     // only a source of zero mean (anything else piles up at the particle that fixes the
-    // constant). The density term then only redistributes: its mean is removed.
+    // constant). The density term then only redistributes: its mean is removed. (Through an
+    // outflow the volume may change: closed_volume = false keeps the mean.)
     double mean = 0.0;
     long long count = 0;
     for (std::size_t i = 0; i < un; ++i)
@@ -173,7 +181,10 @@ FlowStepInfo FlowSolver<D>::step() {
       const Vec<D>& uj = j < un ? ustar[j] : um[j - un];
       div += c.gradient[static_cast<std::size_t>(q)].dot(uj - ustar[si]);
     }
-    rhs[si] = -(P.rho / dt) * div + density[si];
+    // A prescribed particle's velocity is not corrected, so its row has no source: its pressure
+    // only continues the field for the neighbours' gradients (an inflow buffer: Laplace p = 0).
+    const bool given = !prescribed_.empty() && prescribed_[si];
+    rhs[si] = given ? 0.0 : -(P.rho / dt) * div + density[si];
     if (!surface_[si] && !near_surface[si])
       info.density_error = std::max(info.density_error, std::abs(number_density[si] - n0_) / n0_);
   }
@@ -210,6 +221,8 @@ FlowStepInfo FlowSolver<D>::step() {
     if (prescribed_.empty() || !prescribed_[i]) u_[i] = ustar[i] - (dt / P.rho) * grad[i] + dt * P.gravity;
     umax = std::max(umax, u_[i].norm());
   }
+  ustar_ = ustar;
+  xstar_ = x_;
   for (std::size_t i = 0; i < un; ++i) x_[i] += dt * u_[i];
   if (P.shifting > 0.0 && umax > 0.0) {
     // Xu et al. 2009: dr_i = beta rbar_i^2 U_max dt sum_j r_ij / |r_ij|^3 (fluid and mirrors).
