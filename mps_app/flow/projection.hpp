@@ -102,10 +102,6 @@ class FlowSolver {
   // Replaces the particle arrays (after the caller inserted or removed particles). Without p
   // the pressures are kept by index (only the next solve's initial guess).
   void reset_particles(std::vector<Vec<D>> x, std::vector<Vec<D>> u);
-  // Checkpoints (flow/checkpoint.cpp): the state the next step reads; load_state needs a solver
-  // built for the same particle count (pamg::Error naming the file otherwise).
-  void save_state(CheckpointWriter& w) const;
-  void load_state(CheckpointReader& r);
   void reset_particles(std::vector<Vec<D>> x, std::vector<Vec<D>> u, std::vector<double> p);
   // The last step's predicted velocity u* (after the viscous solve, before the projection), at
   // the positions before the move. It is the field that satisfies the no-slip condition through
@@ -113,6 +109,10 @@ class FlowSolver {
   // wall (an O(dt) slip). Wall shear stresses are taken from it (verify cylinder).
   const std::vector<Vec<D>>& predicted() const { return ustar_; }
   const std::vector<Vec<D>>& predicted_positions() const { return xstar_; }
+  // Checkpoints (flow/checkpoint.cpp): the state the next step reads; load_state needs a solver
+  // built for the same particle count (pamg::Error naming the file otherwise).
+  void save_state(CheckpointWriter& w) const;
+  void load_state(CheckpointReader& r);
 
  private:
   particles::MirrorWalls<D> mirrors_;
