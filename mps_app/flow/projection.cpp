@@ -126,6 +126,7 @@ FlowStepInfo FlowSolver<D>::step() {
       std::vector<double> rhs(un), sol(un);
       for (std::size_t i = 0; i < un; ++i) rhs[i] = sol[i] = u_[i][k];
       add_image_constants(nbr, lap, n, b, dt * P.nu, rhs, prescribed_);
+      if (observer_) observer_(std::string("viscous_") + "xyz"[k], a, rhs);
       viscous_solver_->setup(std::move(a));  // not needed after: no copy
       const auto rep = viscous_solver_->solve(rhs, sol);
       if (!rep.converged)
@@ -190,6 +191,7 @@ FlowStepInfo FlowSolver<D>::step() {
   }
   CsrMatrix a = assemble_implicit(nbr, lap, n, images, 1.0, 0.0, fixed);
   add_image_constants(nbr, lap, n, b, 1.0, rhs, fixed);
+  if (observer_) observer_("pressure", a, rhs);
   ppe_solver_->setup(std::move(a));  // not needed after: no copy
   const auto rep = ppe_solver_->solve(rhs, sol);
   if (!rep.converged)

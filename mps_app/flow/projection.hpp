@@ -14,7 +14,9 @@
 // Gravity enters with the pressure gradient, after the PPE: a column at rest is then an exact
 // discrete steady state on a lattice (linear pressure, reproduced exactly by LSMPS and the
 // mirrors), and what moves it is the layout and the surface alone.
+#include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -92,6 +94,11 @@ class FlowSolver {
   void set_pressure_outlet(std::vector<std::uint8_t> outlet) { outlet_ = std::move(outlet); }
   // Replaces the particle arrays (after the caller inserted or removed particles).
   void reset_particles(std::vector<Vec<D>> x, std::vector<Vec<D>> u);
+  // Called with every linear system of a step just before it is solved ("viscous_x",
+  // "viscous_y", "viscous_z" in 3D, then "pressure"): studies that solve the same systems with
+  // other solvers (the tank's --dump-systems). Empty: none.
+  using SystemObserver = std::function<void(const std::string& name, const CsrMatrix& a, std::span<const double> rhs)>;
+  void set_system_observer(SystemObserver f) { observer_ = std::move(f); }
 
  private:
   particles::MirrorWalls<D> mirrors_;
@@ -105,6 +112,7 @@ class FlowSolver {
   long long steps_ = 0;
   particles::NeighborSearch<D> search_;
   std::unique_ptr<Backend> viscous_solver_, ppe_solver_;
+  SystemObserver observer_;
 };
 
 }  // namespace pamg::mps::flow

@@ -15,6 +15,7 @@ struct Options {
   double revolutions = 0.0;
   std::string out = "tank_out";
   int threads = 0;
+  std::vector<long> dump_steps;
 };
 }  // namespace
 
@@ -34,13 +35,20 @@ void add_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS)")->check(CLI::PositiveNumber);
+  sub->add_option("--dump-systems", o->dump_steps,
+                  "Write these steps' linear systems (viscous x, y, z and pressure; matrix and right-hand side) as "
+                  "Matrix Market under OUT/systems/, for scripts/tank_compare_solvers.py")
+      ->check(CLI::PositiveNumber);
   sub->callback([o] {
     Scene s = o->scene.empty() ? Scene{} : load_scene(o->scene);
     if (o->particles > 0) s.particles = o->particles;
     if (o->revolutions > 0.0) s.revolutions = o->revolutions;
     if (o->threads > 0) omp_set_num_threads(o->threads);
     s.validate();  // the command line can push a value out of range too
-    run(s, {o->out, true});
+    RunOptions ro;
+    ro.out = o->out;
+    ro.dump_steps = o->dump_steps;
+    run(s, ro);
   });
 }
 

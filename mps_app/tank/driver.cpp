@@ -34,8 +34,12 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
   const long max_steps = static_cast<long>(std::ceil(s.revolutions * st.steps_per_revolution - 1e-9));
   for (long n = 1; n <= max_steps; ++n) {
     const auto t0 = Clock::now();
-    st.geometry.advance(st.dt);
+    // The liquid moves with the walls where they are at the step's start, then the impeller
+    // turns: both end at t + dt together. The other order (turn first, then solve) has every
+    // particle within a step's blade travel (up to courant l0 at the tips) of a blade's front
+    // face overrun during the solve: inside the blade or behind it (docs/tank.md, "The dry ring").
     const StepReport rep = step(st, st.dt);
+    st.geometry.advance(st.dt);
     const double t_step = since(t0);
     step_seconds += t_step;
     pressure_seconds += rep.pressure_seconds;

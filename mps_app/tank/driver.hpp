@@ -1,6 +1,6 @@
 #pragma once
-// The tank's time loop around a flow step: turn the impeller, advance the liquid (the flow
-// step's job), measure the torque, write torque.csv as the run goes, report progress on
+// The tank's time loop around a flow step: advance the liquid (the flow step's job), turn the
+// impeller, measure the torque, write torque.csv as the run goes, report progress on
 // stderr, stop when the torque is steady (SteadyTorque) or after the scene's revolutions, and
 // write summary.json. The flow step is a function so that the incompressible LSMPS step of
 // mps_app/flow/ (issue 9) plugs in when it exists; the loop itself is tested with a step that
@@ -20,7 +20,8 @@ struct StepReport {
   double viscous_seconds = 0.0;
 };
 
-// Advances the liquid of `state` by dt; the walls have already been moved to the step's end.
+// Advances the liquid of `state` by dt with the walls where they are at the step's start; the
+// driver turns the impeller after it.
 using FlowStep = std::function<StepReport(TankState& state, double dt)>;
 
 struct DriveResult {

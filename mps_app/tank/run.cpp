@@ -3,17 +3,20 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "pamg/error.hpp"
+#include "pamg/io.hpp"
 #include "pamg/particles/mirrors.hpp"
 #include "pamg/particles/output.hpp"
 #include "common/resources.hpp"
 #include "common/run_script.hpp"
 #include "flow/memory.hpp"
 #include "flow/projection.hpp"
+#include "tank/diagnostics.hpp"
 #include "tank/driver.hpp"
 
 namespace pamg::mps::tank {
@@ -101,24 +104,50 @@ void run(const Scene& s, const RunOptions& o) {
                  s.kinematic_viscosity(), st.dt, st.steps_per_revolution, s.revolutions, s.pressure_solver.c_str());
 
   long repaired = 0, degenerate = 0;
-  const FlowStep step = [&](TankState& state, double) {
+  // ring.csv: what the blades do to the liquid next to them, per step (tank/diagnostics.hpp).
+  const SweptBand band(s);
+  std::ofstream ring(o.out + "/ring.csv");
+  if (!ring) throw Error("tank: cannot write '" + o.out + "/ring.csv'");
+  ring << "step,revolutions,band,uniform,in_solid,crossed,pushed,density_error\n";
+  long step_no = 0;
+  if (!o.dump_steps.empty()) {
+    std::filesystem::create_directories(o.out + "/systems");
+    solver.set_system_observer([&](const std::string& name, const CsrMatrix& a, std::span<const double> rhs) {
+      if (std::find(o.dump_steps.begin(), o.dump_steps.end(), step_no + 1) == o.dump_steps.end()) return;
+      const std::string base = o.out + "/systems/step_" + std::to_string(step_no + 1) + "_" + name;
+      write_matrix_market(base + ".mtx", a.view());
+      write_matrix_market_vector(base + "_rhs.mtx", std::vector<double>(rhs.begin(), rhs.end()));
+    });
+  }
+  std::vector<pp::Vec<3>> x_last = st.position;
+  double angle_last = g.impeller_angle;
+  const FlowStep step = [&](TankState& state, double dt) {
+    // The walls are where they are at this step's start (the driver turns the impeller after
+    // the step). Particles the impeller's last turn or the last step carried into a solid go
+    // back into the liquid, a quarter spacing in front of it, before the solve sees them.
     solver.walls_moved();
-    const auto info = solver.step();
-    // Particles the blades swept into a solid, or that crossed a wall, go back into the liquid
-    // (a quarter spacing in front of it).
     std::vector<pp::Vec<3>> x = solver.positions(), u = solver.velocities();
+    const long in_solid = count_in_solids(state.geometry, x);
+    const long crossed = count_crossings(band, x_last, angle_last, x, state.geometry.impeller_angle);
     long moved = 0;
     for (auto& xi : x) {
       const auto y = state.geometry.push_out(xi, 0.25 * state.spacing);
       if (y != xi) xi = y, ++moved;
     }
     repaired += moved;
-    degenerate += info.guarded;
-    const std::vector<double> p = solver.pressures();
     if (moved > 0) solver.reset_particles(x, u);
-    state.position = std::move(x);
-    state.velocity = std::move(u);
-    state.pressure = p;
+    const long in_band = band.count(x);
+    x_last = x;
+    angle_last = state.geometry.impeller_angle;
+    const auto info = solver.step();
+    degenerate += info.guarded;
+    ring << step_no << ',' << step_no * dt * s.speed << ',' << in_band << ',' << band.uniform_count(s, state.spacing)
+         << ',' << in_solid << ',' << crossed << ',' << moved << ',' << info.density_error << '\n';
+    ring.flush();
+    ++step_no;
+    state.position = solver.positions();
+    state.velocity = solver.velocities();
+    state.pressure = solver.pressures();
     return StepReport{info.ppe_iterations, info.ppe_seconds, info.viscous_iterations, info.viscous_seconds};
   };
   const auto r = drive(s, st, step, o);

@@ -47,6 +47,10 @@ struct RunOptions {
   std::string out = "tank_out";
   bool progress = true;
   bool plot = true;  // draw the charts with scripts/plot_tank.py at the end
+  // Steps (1-based) whose linear systems (three viscous components and the pressure) are
+  // written as Matrix Market under out/systems/ (step_N_<system>.mtx and step_N_<system>_rhs.mtx),
+  // to be solved again with other solvers (scripts/tank_compare_solvers.py).
+  std::vector<long> dump_steps{};
 };
 
 // Writes tank.obj and tank_walls.vtu under out, runs the flow until the torque is steady or the
