@@ -4,6 +4,9 @@
 
 #include <memory>
 
+#include <cstdio>
+
+#include "tank/balance.hpp"
 #include "tank/run.hpp"
 
 namespace pamg::mps::tank {
@@ -16,6 +19,7 @@ struct Options {
   std::string out = "tank_out";
   int threads = 0;
   std::vector<long> dump_steps;
+  std::string balance;
 };
 }  // namespace
 
@@ -39,12 +43,23 @@ void add_command(CLI::App& app) {
                   "Write these steps' linear systems (viscous x, y, z and pressure; matrix and right-hand side) as "
                   "Matrix Market under OUT/systems/, for scripts/tank_compare_solvers.py")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--torque-balance", o->balance,
+                  "Do not run: measure the torque on the impeller and on the tank (walls, baffles) of the finished "
+                  "run in this directory (its liquid_final.csv; the same --scene), write torque_balance.json there")
+      ->check(CLI::ExistingDirectory);
   sub->callback([o] {
     Scene s = o->scene.empty() ? Scene{} : load_scene(o->scene);
     if (o->particles > 0) s.particles = o->particles;
     if (o->revolutions > 0.0) s.revolutions = o->revolutions;
     if (o->threads > 0) omp_set_num_threads(o->threads);
     s.validate();  // the command line can push a value out of range too
+    if (!o->balance.empty()) {
+      const auto b = torque_balance(s, o->balance);
+      std::printf("after %.4g revolutions: drive torque on the impeller %.5g N m, liquid's torque on the tank %.5g N m "
+                  "(pressure %.4g, viscous %.4g): tank / impeller %.3f\n", b.revolutions, b.impeller_drive,
+                  b.on_tank.total, b.on_tank.pressure, b.on_tank.viscous, b.on_tank.total / b.impeller_drive);
+      return;
+    }
     RunOptions ro;
     ro.out = o->out;
     ro.dump_steps = o->dump_steps;

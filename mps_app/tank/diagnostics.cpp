@@ -1,17 +1,24 @@
 #include "tank/diagnostics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace pamg::mps::tank {
 
-SweptBand::SweptBand(const Scene& s) {
+SweptBand::SweptBand(const Scene& s, double margin) {
   const double D = s.D(), rd = 0.5 * s.disk_diameter * D, L = s.blade_length * D, h = s.blade_height * D;
   const double c = s.clearance * s.T();
-  r_in = rd - 0.5 * L;
-  r_out = rd + 0.5 * L;
-  z_lo = c - 0.5 * h;
-  z_hi = c + 0.5 * h;
+  r_in = std::max(0.0, rd - 0.5 * L - margin);
+  r_out = rd + 0.5 * L + margin;
+  z_lo = c - 0.5 * h - margin;
+  z_hi = c + 0.5 * h + margin;
+  hub_radius = 0.5 * s.hub_diameter * D;
+  hub_height = s.hub_height * D;
+  disk_radius = rd;
+  disk_thickness = s.disk_thickness * D;
+  blade_r = {rd - 0.5 * L, rd + 0.5 * L};
+  blade_h = h;
   blades = s.blades;
   thickness = s.blade_thickness * D;
 }
@@ -27,12 +34,20 @@ long SweptBand::count(const std::vector<pp::Vec<3>>& x) const {
   return n;
 }
 
-double SweptBand::uniform_count(const Scene& s, double l0) const {
-  const double D = s.D(), rd = 0.5 * s.disk_diameter * D;
-  const double band = std::numbers::pi * (r_out * r_out - r_in * r_in) * (z_hi - z_lo);
-  const double disk = std::numbers::pi * (rd * rd - r_in * r_in) * s.disk_thickness * D;
-  const double blade_volume = blades * (r_out - r_in) * (z_hi - z_lo) * thickness;
-  return (band - disk - blade_volume) / (l0 * l0 * l0);
+double SweptBand::uniform_count(double l0) const {
+  const double pi = std::numbers::pi;
+  const double band = pi * (r_out * r_out - r_in * r_in) * (z_hi - z_lo);
+  // The solids inside the band (all of them lie within its height): disk and hub as annuli
+  // clipped to [r_in, r_out], the blades whole (they span the band's height and radii).
+  auto annulus = [&](double r1, double r2) {
+    const double a = std::clamp(r1, r_in, r_out), b = std::clamp(r2, r_in, r_out);
+    return pi * (b * b - a * a);
+  };
+  const double hub_z = std::min(hub_height, z_hi - z_lo);
+  const double disk = annulus(hub_radius, disk_radius) * disk_thickness;
+  const double hub = annulus(0.0, hub_radius) * hub_z;
+  const double blade_volume = blades * (std::min(blade_r[1], r_out) - std::max(blade_r[0], r_in)) * blade_h * thickness;
+  return (band - disk - hub - blade_volume) / (l0 * l0 * l0);
 }
 
 int SweptBand::side(const pp::Vec<3>& x, double angle) const {

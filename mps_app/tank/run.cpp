@@ -105,10 +105,10 @@ void run(const Scene& s, const RunOptions& o) {
 
   long repaired = 0, degenerate = 0;
   // ring.csv: what the blades do to the liquid next to them, per step (tank/diagnostics.hpp).
-  const SweptBand band(s);
+  const SweptBand band(s), wide(s, st.spacing);
   std::ofstream ring(o.out + "/ring.csv");
   if (!ring) throw Error("tank: cannot write '" + o.out + "/ring.csv'");
-  ring << "step,revolutions,band,uniform,in_solid,crossed,pushed,density_error\n";
+  ring << "step,revolutions,band,uniform,band_wide,uniform_wide,in_solid,crossed,pushed,density_error\n";
   long step_no = 0;
   if (!o.dump_steps.empty()) {
     std::filesystem::create_directories(o.out + "/systems");
@@ -136,12 +136,13 @@ void run(const Scene& s, const RunOptions& o) {
     }
     repaired += moved;
     if (moved > 0) solver.reset_particles(x, u);
-    const long in_band = band.count(x);
+    const long in_band = band.count(x), in_wide = wide.count(x);
     x_last = x;
     angle_last = state.geometry.impeller_angle;
     const auto info = solver.step();
     degenerate += info.guarded;
-    ring << step_no << ',' << step_no * dt * s.speed << ',' << in_band << ',' << band.uniform_count(s, state.spacing)
+    ring << step_no << ',' << step_no * dt * s.speed << ',' << in_band << ',' << band.uniform_count(state.spacing) << ','
+         << in_wide << ',' << wide.uniform_count(state.spacing)
          << ',' << in_solid << ',' << crossed << ',' << moved << ',' << info.density_error << '\n';
     ring.flush();
     ++step_no;

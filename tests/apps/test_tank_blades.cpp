@@ -10,7 +10,10 @@
 #include <numbers>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "pamg/io.hpp"
+#include "tank/balance.hpp"
 #include "tank/diagnostics.hpp"
 #include "tank/driver.hpp"
 #include "tank/run.hpp"
@@ -87,7 +90,17 @@ TEST(TankBlades, SweptBandCountsSidesAndCrossings) {
   const double expected = (std::numbers::pi * (D * D / 4 - D * D / 16) * D / 5 -
                            std::numbers::pi * (9 * D * D / 64 - D * D / 16) * 0.02 * D - 6 * (D / 4) * (D / 5) * 0.02 * D) /
                           (l0 * l0 * l0);
-  EXPECT_NEAR(band.uniform_count(s, l0), expected, 1e-9 * expected);
+  EXPECT_NEAR(band.uniform_count(l0), expected, 1e-9 * expected);
+  // Grown by a margin of 0.15 D the band reaches in to r = 0.1 D, past the hub's radius D/8:
+  // the hub's outer ring (its whole height D/4) and the whole disk annulus count too.
+  const double m = 0.15 * D;
+  const tank::SweptBand wide(s, m);
+  const double r1 = D / 4 - m, r2 = D / 2 + m, hr = D / 8;
+  const double wide_expected = (std::numbers::pi * (r2 * r2 - r1 * r1) * (D / 5 + 2 * m) -
+                                std::numbers::pi * (9 * D * D / 64 - hr * hr) * 0.02 * D -
+                                std::numbers::pi * (hr * hr - r1 * r1) * D / 4 - 6 * (D / 4) * (D / 5) * 0.02 * D) /
+                               (l0 * l0 * l0);
+  EXPECT_NEAR(wide.uniform_count(l0), wide_expected, 1e-9 * wide_expected);
   tank::TankState st;
   tank::prepare(s, st);
   EXPECT_EQ(tank::count_in_solids(st.geometry, st.position), 0);
@@ -95,8 +108,9 @@ TEST(TankBlades, SweptBandCountsSidesAndCrossings) {
 }
 
 // --dump-systems: the step's three viscous systems and its pressure system as Matrix Market,
-// square with one row per particle, with their right-hand sides.
-TEST(TankBlades, DumpedSystemsReadBackWithOneRowPerParticle) {
+// square with one row per particle, with their right-hand sides. --torque-balance on the same
+// run: the impeller turned back to where the run ended gives the run's last drive torque again.
+TEST(TankBlades, DumpedSystemsReadBackAndTheTorqueBalanceFindsTheRunsLastTorque) {
   tank::Scene s;
   s.particles = 3000;
   s.revolutions = 0.05;
@@ -120,5 +134,11 @@ TEST(TankBlades, DumpedSystemsReadBackWithOneRowPerParticle) {
     EXPECT_EQ(pamg::read_matrix_market_vector(base + "_rhs.mtx").size(), static_cast<std::size_t>(n)) << name;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "systems" / "step_1_pressure.mtx"));
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  const auto b = tank::torque_balance(s, dir.string());
+  EXPECT_NEAR(b.impeller_drive, j["torque"].get<double>(), 1e-6 * std::abs(j["torque"].get<double>()));
+  EXPECT_TRUE(std::isfinite(b.on_tank.total));
+  EXPECT_GT(b.on_tank.area, 0.0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "torque_balance.json"));
   std::filesystem::remove_all(dir);
 }
