@@ -4,6 +4,7 @@ true residual recomputed here from the returned x (not the solver's own report).
 
 usage: tank_compare_solvers.py SYSTEMS_DIR [--pamg-solve PATH] [--precond pa-amg,boomeramg,none]
                                [--threads 1] [--tol 1e-8] [--max-iter 5000] [--csv OUT.csv]
+                               [--repeat K] [--steps 36,72]
 
 SYSTEMS_DIR holds step_N_<system>.mtx and step_N_<system>_rhs.mtx written by
 `pamg-mps tank --dump-systems N ...` (system: viscous_x, viscous_y, viscous_z, pressure). Every
@@ -34,9 +35,15 @@ def main():
     ap.add_argument("--tol", type=float, default=1e-8)
     ap.add_argument("--max-iter", type=int, default=5000)
     ap.add_argument("--csv", default=None)
+    ap.add_argument("--steps", default=None, help="only these steps (comma-separated)")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="solve each system this many times and keep the fastest setup and solve (a loaded machine)")
     a = ap.parse_args()
     names = sorted(glob.glob(os.path.join(a.systems, "step_*.mtx")))
     names = [n for n in names if not n.endswith("_rhs.mtx")]
+    if a.steps:
+        keep = {int(k) for k in a.steps.split(",")}
+        names = [n for n in names if int(re.match(r"step_(\d+)_", os.path.basename(n)).group(1)) in keep]
     if not names:
         raise SystemExit(f"{a.systems}: no step_*.mtx files (run pamg-mps tank --dump-systems N)")
     rows = []
@@ -47,16 +54,23 @@ def main():
         A = scipy.io.mmread(m).tocsr()
         b = np.asarray(scipy.io.mmread(rhs)).ravel()
         for p in a.precond.split(","):
-            with tempfile.TemporaryDirectory() as tmp:
-                xpath = os.path.join(tmp, "x.mtx")
-                cmd = [a.pamg_solve, m, "--rhs", rhs, "--solver", "bicgstab", "--precond", p,
-                       "--tol", str(a.tol), "--max-iter", str(a.max_iter), "--threads", str(a.threads),
-                       "--json", "-o", xpath]
-                r = subprocess.run(cmd, capture_output=True, text=True)
-                if r.returncode not in (0, 1) or not r.stdout.strip():
-                    raise SystemExit(f"{' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()}")
-                j = json.loads(r.stdout.strip().splitlines()[-1])
-                x = np.asarray(scipy.io.mmread(xpath)).ravel()
+            best = None
+            for _ in range(max(1, a.repeat)):
+                with tempfile.TemporaryDirectory() as tmp:
+                    xpath = os.path.join(tmp, "x.mtx")
+                    cmd = [a.pamg_solve, m, "--rhs", rhs, "--solver", "bicgstab", "--precond", p,
+                           "--tol", str(a.tol), "--max-iter", str(a.max_iter), "--threads", str(a.threads),
+                           "--json", "-o", xpath]
+                    r = subprocess.run(cmd, capture_output=True, text=True)
+                    if r.returncode not in (0, 1) or not r.stdout.strip():
+                        raise SystemExit(f"{' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()}")
+                    j = json.loads(r.stdout.strip().splitlines()[-1])
+                    x = np.asarray(scipy.io.mmread(xpath)).ravel()
+                if best is not None:  # the same solver on the same system: keep the fastest times
+                    j["setup_seconds"] = min(j["setup_seconds"], best["setup_seconds"])
+                    j["solve_seconds"] = min(j["solve_seconds"], best["solve_seconds"])
+                best = j
+            j = best
             true = float(np.linalg.norm(b - A @ x) / np.linalg.norm(b))
             rows.append({"step": step, "system": system, "rows": A.shape[0], "nnz": A.nnz, "precond": p,
                          "iterations": j["iterations"], "converged": j["converged"],

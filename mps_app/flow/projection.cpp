@@ -122,12 +122,18 @@ FlowStepInfo FlowSolver<D>::step() {
         images[m] = {mirrors[m].source, f};
         b[m] = (1.0 - f) * uw[m][k];
       }
-      CsrMatrix a = assemble_implicit(nbr, lap, n, images, dt * P.nu, 1.0, prescribed_);
+      // No-slip images fold with f = -1 in every component: the D matrices are the same and one
+      // setup serves them all (the wall velocity enters the right-hand side only). Slip images
+      // fold with the reflection's diagonal, which differs per component.
+      const bool setup_needed = k == 0 || P.wall_bc != pp::VelocityBc::no_slip;
       std::vector<double> rhs(un), sol(un);
       for (std::size_t i = 0; i < un; ++i) rhs[i] = sol[i] = u_[i][k];
       add_image_constants(nbr, lap, n, b, dt * P.nu, rhs, prescribed_);
-      if (observer_) observer_(std::string("viscous_") + "xyz"[k], a, rhs);
-      viscous_solver_->setup(std::move(a));  // not needed after: no copy
+      if (setup_needed || observer_) {
+        CsrMatrix a = assemble_implicit(nbr, lap, n, images, dt * P.nu, 1.0, prescribed_);
+        if (observer_) observer_(std::string("viscous_") + "xyz"[k], a, rhs);
+        if (setup_needed) viscous_solver_->setup(std::move(a));  // not needed after: no copy
+      }
       const auto rep = viscous_solver_->solve(rhs, sol);
       if (!rep.converged)
         throw Error("flow: viscous solve (component " + std::to_string(k) + ") did not converge at step " +
