@@ -14,7 +14,9 @@
 // Gravity enters with the pressure gradient, after the PPE: a column at rest is then an exact
 // discrete steady state on a lattice (linear pressure, reproduced exactly by LSMPS and the
 // mirrors), and what moves it is the layout and the surface alone.
+#include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -113,6 +115,11 @@ class FlowSolver {
   // built for the same particle count (pamg::Error naming the file otherwise).
   void save_state(CheckpointWriter& w) const;
   void load_state(CheckpointReader& r);
+  // Called with every linear system of a step just before it is solved ("viscous_x",
+  // "viscous_y", "viscous_z" in 3D, then "pressure"): studies that solve the same systems with
+  // other solvers (the tank's --dump-systems). Empty: none.
+  using SystemObserver = std::function<void(const std::string& name, const CsrMatrix& a, std::span<const double> rhs)>;
+  void set_system_observer(SystemObserver f) { observer_ = std::move(f); }
 
  private:
   particles::MirrorWalls<D> mirrors_;
@@ -126,6 +133,7 @@ class FlowSolver {
   long long steps_ = 0;
   particles::NeighborSearch<D> search_;
   std::unique_ptr<Backend> viscous_solver_, ppe_solver_;
+  SystemObserver observer_;
 };
 
 }  // namespace pamg::mps::flow

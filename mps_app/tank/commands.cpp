@@ -2,10 +2,12 @@
 
 #include <omp.h>
 
+#include <cstdio>
 #include <memory>
 
 #include "common/checkpoint_file.hpp"
 #include "common/checkpoint_options.hpp"
+#include "tank/balance.hpp"
 #include "tank/checkpoint.hpp"
 #include "tank/run.hpp"
 
@@ -22,6 +24,8 @@ struct Options {
   bool no_plot = false;
   int checkpoint_every = 0;
   std::string resume;
+  std::vector<long> dump_steps;
+  std::string balance;
 };
 
 // 0 done (steady or the scene's revolutions), 128 + signal for a clean stop on SIGINT/SIGTERM.
@@ -35,8 +39,22 @@ int run_command(const Options& o) {
     ck = std::make_unique<TankCheckpoints>(std::move(r), o.out, o.checkpoint_every, true);
   }
   RunOptions ro{ck->out(), !o.quiet, !o.no_plot, ck.get()};
+  ro.dump_steps = o.dump_steps;
   run(make_scene(ck->recipe()), ro);
   return ck->signal() ? 128 + ck->signal() : 0;
+}
+
+// --torque-balance: the torques of a finished run, nothing run.
+void balance_command(const Options& o) {
+  Scene s = o.scene.empty() ? Scene{} : load_scene(o.scene);
+  if (o.particles > 0) s.particles = o.particles;
+  if (o.revolutions > 0.0) s.revolutions = o.revolutions;
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  s.validate();  // the command line can push a value out of range too
+  const auto b = torque_balance(s, o.balance);
+  std::printf("after %.4g revolutions: drive torque on the impeller %.5g N m, liquid's torque on the tank %.5g N m "
+              "(pressure %.4g, viscous %.4g): tank / impeller %.3f\n", b.revolutions, b.impeller_drive,
+              b.on_tank.total, b.on_tank.pressure, b.on_tank.viscous, b.on_tank.total / b.impeller_drive);
 }
 }  // namespace
 
@@ -62,7 +80,17 @@ void add_command(CLI::App& app) {
   sub->add_flag("--no-plot", o->no_plot, "Do not draw the charts");
   add_checkpoint_options(sub, o->checkpoint_every, o->resume, "steps", "torque.csv is appended to",
                          {scene_opt, particles_opt, revolutions_opt, out_opt});
+  sub->add_option("--dump-systems", o->dump_steps,
+                  "Write these steps' linear systems (viscous x, y, z and pressure; matrix and right-hand side) as "
+                  "Matrix Market under OUT/systems/, for scripts/tank_compare_solvers.py")
+      ->check(CLI::PositiveNumber);
+  auto* balance_opt = sub->add_option("--torque-balance", o->balance,
+                  "Do not run: measure the torque on the impeller and on the tank (walls, baffles) of the finished "
+                  "run in this directory (its liquid_final.csv; the same --scene), write torque_balance.json there")
+      ->check(CLI::ExistingDirectory);
+  balance_opt->excludes("--resume")->excludes("--checkpoint-every");
   sub->callback([o] {
+    if (!o->balance.empty()) return balance_command(*o);
     const int rc = run_command(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "pamg/error.hpp"
+#include "pamg/io.hpp"
 #include "pamg/particles/mirrors.hpp"
 #include "pamg/particles/output.hpp"
 #include "common/resources.hpp"
@@ -15,9 +17,35 @@
 #include "flow/memory.hpp"
 #include "flow/projection.hpp"
 #include "tank/checkpoint.hpp"
+#include "tank/diagnostics.hpp"
 #include "tank/driver.hpp"
 
 namespace pamg::mps::tank {
+
+namespace {
+constexpr const char* kRingHeader =
+    "step,revolutions,band,uniform,band_wide,uniform_wide,in_solid,crossed,pushed,density_error";
+
+// ring.csv for a run whose next row is step `first` (0: fresh; a resume keeps the rows of the
+// steps before its checkpoint and drops the ones a killed run wrote after it).
+void open_ring_csv(std::ofstream& ring, const std::string& path, long first) {
+  std::vector<std::string> kept;
+  if (first > 0) {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+      const long step = std::strtol(line.c_str(), nullptr, 10);
+      if (step >= first) break;
+      kept.push_back(line);
+    }
+  }
+  ring.open(path, std::ios::trunc);
+  if (!ring) throw Error("tank: cannot write '" + path + "'");
+  ring << kRingHeader << '\n';
+  for (const auto& l : kept) ring << l << '\n';
+}
+}  // namespace
 
 void prepare(const Scene& s, TankState& st) {
   s.validate();
@@ -103,24 +131,56 @@ void run(const Scene& s, const RunOptions& o) {
 
   long repaired = 0, degenerate = 0;
   if (o.checkpoints) o.checkpoints->attach(solver, repaired, degenerate);
-  const FlowStep step = [&](TankState& state, double) {
+  // ring.csv: what the blades do to the liquid next to them, per step (tank/diagnostics.hpp).
+  // Opened at the first step: a resumed run keeps the rows before its checkpoint's step.
+  const SweptBand band(s), wide(s, st.spacing);
+  std::ofstream ring;
+  long step_no = -1;
+  if (!o.dump_steps.empty()) {
+    std::filesystem::create_directories(o.out + "/systems");
+    solver.set_system_observer([&](const std::string& name, const CsrMatrix& a, std::span<const double> rhs) {
+      if (std::find(o.dump_steps.begin(), o.dump_steps.end(), step_no + 1) == o.dump_steps.end()) return;
+      const std::string base = o.out + "/systems/step_" + std::to_string(step_no + 1) + "_" + name;
+      write_matrix_market(base + ".mtx", a.view());
+      write_matrix_market_vector(base + "_rhs.mtx", std::vector<double>(rhs.begin(), rhs.end()));
+    });
+  }
+  std::vector<pp::Vec<3>> x_last = st.position;
+  double angle_last = g.impeller_angle;
+  const FlowStep step = [&](TankState& state, double dt) {
+    if (step_no < 0) {
+      step_no = std::lround(solver.time() / dt);
+      open_ring_csv(ring, o.out + "/ring.csv", step_no);
+      x_last = solver.positions();  // a resumed run's first row counts no crossings
+      angle_last = state.geometry.impeller_angle;
+    }
+    // The walls are where they are at this step's start (the driver turns the impeller after
+    // the step). Particles the impeller's last turn or the last step carried into a solid go
+    // back into the liquid, a quarter spacing in front of it, before the solve sees them.
     solver.walls_moved();
-    const auto info = solver.step();
-    // Particles the blades swept into a solid, or that crossed a wall, go back into the liquid
-    // (a quarter spacing in front of it).
     std::vector<pp::Vec<3>> x = solver.positions(), u = solver.velocities();
+    const long in_solid = count_in_solids(state.geometry, x);
+    const long crossed = count_crossings(band, x_last, angle_last, x, state.geometry.impeller_angle);
     long moved = 0;
     for (auto& xi : x) {
       const auto y = state.geometry.push_out(xi, 0.25 * state.spacing);
       if (y != xi) xi = y, ++moved;
     }
     repaired += moved;
-    degenerate += info.guarded;
-    const std::vector<double> p = solver.pressures();
     if (moved > 0) solver.reset_particles(x, u);
-    state.position = std::move(x);
-    state.velocity = std::move(u);
-    state.pressure = p;
+    const long in_band = band.count(x), in_wide = wide.count(x);
+    x_last = x;
+    angle_last = state.geometry.impeller_angle;
+    const auto info = solver.step();
+    degenerate += info.guarded;
+    ring << step_no << ',' << step_no * dt * s.speed << ',' << in_band << ',' << band.uniform_count(state.spacing) << ','
+         << in_wide << ',' << wide.uniform_count(state.spacing)
+         << ',' << in_solid << ',' << crossed << ',' << moved << ',' << info.density_error << '\n';
+    ring.flush();
+    ++step_no;
+    state.position = solver.positions();
+    state.velocity = solver.velocities();
+    state.pressure = solver.pressures();
     return StepReport{info.ppe_iterations, info.ppe_seconds, info.viscous_iterations, info.viscous_seconds};
   };
   const auto r = drive(s, st, step, o);

@@ -51,6 +51,10 @@ struct RunOptions {
   bool plot = true;  // draw the charts with scripts/plot_tank.py at the end
   // Checkpoints, signal stops and resume (tank/checkpoint.hpp); none when null.
   TankCheckpoints* checkpoints = nullptr;
+  // Steps (1-based) whose linear systems (three viscous components and the pressure) are
+  // written as Matrix Market under out/systems/ (step_N_<system>.mtx and step_N_<system>_rhs.mtx),
+  // to be solved again with other solvers (scripts/tank_compare_solvers.py).
+  std::vector<long> dump_steps{};
 };
 
 // Writes tank.obj and tank_walls.vtu under out, runs the flow until the torque is steady or the

@@ -24,9 +24,15 @@ namespace {
 // The run of every test here: 1250 fluid particles to t = 0.06 s (about 120 steps), 1 thread,
 // a checkpoint every 7 steps (most of them between the reorderings every 20 steps, where the
 // neighbour list carried over from the last step must come back from the checkpoint).
-std::vector<std::string> run_args(const fs::path& out) {
+// reuse: the PPE hierarchy kept between steps (ppe.reuse, the default). Every periodic
+// checkpoint forces a full setup, so a run resumed from one is bitwise the uninterrupted run
+// either way; a signal stop between checkpoints resumes with a full setup where the
+// uninterrupted run remapped, so only the run without reuse is bitwise there
+// (docs/reliability.md).
+std::vector<std::string> run_args(const fs::path& out, bool reuse = true) {
   return {"dam-break", "--particles", "1250", "--t-end", "0.06", "--threads", "1", "--quiet",
-          "--no-plot", "--checkpoint-every", "7", "--out", out.string()};
+          "--no-plot", "--checkpoint-every", "7", "--reuse", reuse ? "on" : "off",
+          "--out", out.string()};
 }
 
 // Waits until front.csv has at least `rows` data rows and a checkpoint exists (or 60 s).
@@ -59,18 +65,24 @@ State read_state(const fs::path& path) {
   return s;
 }
 
-// The uninterrupted run, once for the whole file.
-const fs::path& reference_run() {
-  static const fs::path out = [] {
+// The uninterrupted run, once for the whole file (with and without reuse).
+const fs::path& reference_run(bool reuse = true) {
+  static const fs::path with = [] {
     const fs::path o = scratch("reference");
     EXPECT_EQ(run_to_end(run_args(o)), 0);
     return o;
   }();
-  return out;
+  if (reuse) return with;
+  static const fs::path without = [] {
+    const fs::path o = scratch("reference_no_reuse");
+    EXPECT_EQ(run_to_end(run_args(o, false)), 0);
+    return o;
+  }();
+  return without;
 }
 
-void expect_same_as_reference(const fs::path& out) {
-  const fs::path& ref = reference_run();
+void expect_same_as_reference(const fs::path& out, bool reuse = true) {
+  const fs::path& ref = reference_run(reuse);
   const std::string a = slurp(ref / "front.csv"), b = slurp(out / "front.csv");
   EXPECT_EQ(a, b) << "front.csv differs: " << count_lines(ref / "front.csv") << " rows vs "
                   << count_lines(out / "front.csv");
@@ -201,10 +213,10 @@ class DamBreakSignal : public ::testing::TestWithParam<int> {};
 
 TEST_P(DamBreakSignal, StopsCleanlyWithACheckpointAndResumesToTheSameEnd) {
   const int sig = GetParam();
-  const fs::path& ref = reference_run();
+  const fs::path& ref = reference_run(false);
   const long total_rows = count_lines(ref / "front.csv");
   const fs::path out = scratch(sig == SIGINT ? "sigint" : "sigterm");
-  const pid_t pid = spawn(run_args(out));
+  const pid_t pid = spawn(run_args(out, false));
   ASSERT_TRUE(wait_for(out, total_rows / 3, pid)) << "the run ended before it could be stopped";
   const auto js = expect_clean_stop(pid, sig, out);
   ASSERT_FALSE(js.empty());
@@ -212,7 +224,7 @@ TEST_P(DamBreakSignal, StopsCleanlyWithACheckpointAndResumesToTheSameEnd) {
   EXPECT_EQ(read_state(out / "checkpoint.bin").steps, js["steps"].get<long long>());
   ASSERT_EQ(run_to_end({"dam-break", "--resume", out.string(), "--threads", "1", "--quiet",
                         "--no-plot", "--checkpoint-every", "7"}), 0);
-  expect_same_as_reference(out);
+  expect_same_as_reference(out, false);
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, DamBreakSignal, ::testing::Values(SIGINT, SIGTERM),
