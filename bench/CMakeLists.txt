@@ -40,7 +40,7 @@ endif()
 if(TARGET pamg::particles)
   target_sources(pamg-bench PRIVATE poisson_scaling.cpp poisson_scaling_helpers.cpp
     poisson_scaling_study.cpp poisson_scaling_measure.cpp scaling_problems.cpp scaling_support.cpp
-    suite.cpp matrix_read.cpp)
+    suite.cpp matrix_read.cpp cycle_cost.cpp)
   target_link_libraries(pamg-bench PRIVATE pamg::particles)
   target_compile_definitions(pamg-bench PRIVATE PAMG_BENCH_POISSON_SCALING=1)
 endif()
@@ -76,6 +76,13 @@ if(PAMG_BUILD_TESTS AND TARGET pamg::particles)
             --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke/suite.csv)
   set_tests_properties(bench.suite_smoke PROPERTIES LABELS bench
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=2")
+  # cycle-cost at a tiny size, so that the driver cannot rot.
+  add_test(NAME bench.cycle_cost_smoke
+    COMMAND pamg-bench cycle-cost --n 20000 --repeats 1 --stream-mb 8
+            --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke/cycle_cost.csv
+            --levels-csv ${CMAKE_CURRENT_BINARY_DIR}/smoke/cycle_cost_levels.csv)
+  set_tests_properties(bench.cycle_cost_smoke PROPERTIES LABELS bench
+    PASS_REGULAR_EXPRESSION "wrote .*cycle_cost.csv" ENVIRONMENT "OMP_NUM_THREADS=2")
   # Every variant and every solver at tiny sizes, so that the scaling study cannot rot. Solver
   # failures on the hard variants are results (exit 1 is expected there); the run must finish
   # and write both CSVs, so the test passes on the driver's closing line.

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   pamg::bench::add_poisson_scaling(app, exit_code);
   pamg::bench::add_suite(app, exit_code);
   pamg::bench::add_matrix_read(app, exit_code);
+  pamg::bench::add_cycle_cost(app, exit_code);
 #endif
   try {
     app.parse(argc, argv);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "pamg/cycle_kernels.hpp"
 #include "pamg/error.hpp"
 #include "pamg/vector_ops.hpp"
 #include "parallel.hpp"
@@ -17,6 +18,8 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p) : h_(h), p_(p) {
   use_fcg_ = p.inner != InnerKrylov::gcr;
   const int levels = h.num_levels();
   work_.resize(levels);
+  upper_.resize(levels);
+  counts_.resize(levels);
   inner_iterations_.assign(levels, false);
   for (int k = 0; k < levels; ++k) {
     Work& w = work_[k];
@@ -30,9 +33,20 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p) : h_(h), p_(p) {
       const double ratio = static_cast<double>(h.level(k).a.nnz()) /
                            static_cast<double>(std::max<offset_t>(h.level(k + 1).a.nnz(), 1));
       inner_iterations_[k] = k + 2 < levels && ratio >= p.kcycle_work_ratio;
+      // The fused restricted residual follows one forward sweep from zero (cycle_kernels.hpp).
+      if (p.pre_smooth == 1) {
+        const Level& l = h.level(k);
+        upper_[k] = restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members);
+      }
     }
   }
 }
+
+KCycle::~KCycle() = default;
+
+void KCycle::reset_counts() { counts_.assign(counts_.size(), LevelCount{}); }
+
+double KCycle::restricted_bytes(int k) const { return upper_[k].bytes(); }
 
 void KCycle::apply(std::span<const double> r, std::span<double> z) {
   if (r.size() != static_cast<std::size_t>(h_.level(0).a.rows) || z.size() != r.size())
@@ -59,6 +73,8 @@ void product(const CsrView& a, const V* val, const double* b, std::span<const do
 
 void KCycle::smooth(int k, bool forward, std::span<const double> b, std::span<double> x) {
   const Level& l = h_.level(k);
+  ++counts_[k].matrix_passes;
+  counts_[k].vector_bytes += 32.0 * static_cast<double>(x.size());  // b, 1/a_ii, x in and out
   if (l.val32.empty()) {
     if (forward)
       gauss_seidel_forward(l.a.view(), l.inv_diag, b, x, blocks_[k]);
@@ -90,93 +106,154 @@ void KCycle::level_spmv(int k, std::span<const double> x, std::span<double> y) c
 
 // One application of the preconditioner at level k: x = B_k r, from a zero initial guess.
 void KCycle::cycle(int k, std::span<const double> r, std::span<double> x) {
-  const Level& l = h_.level(k);
-  const CsrView a = l.a.view();
   Work& w = work_[k];
   const int last = h_.num_levels() - 1;
+  ++counts_[k].visits;
   if (k == last && h_.has_coarse_solver()) {
     h_.coarse_solver().apply(r, x);
     return;
   }
   fill(x, 0.0);
+  counts_[k].vector_bytes += 8.0 * static_cast<double>(x.size());
   if (k == last) {  // a single level that could not be coarsened: symmetric Gauss-Seidel
     smooth(k, true, r, x);
     smooth(k, false, r, x);
     return;
   }
   for (int s = 0; s < p_.pre_smooth; ++s) smooth(k, true, r, x);
+  restrict_residual(k, r, x);
+  const Correction e = coarse_correction(k, w.rc, w.ec);
+  prolongate(k, e, x);
+  for (int s = 0; s < p_.post_smooth; ++s) smooth(k, false, r, x);
+}
 
-  // Restrict the residual: rc_I = sum over the members of aggregate I. The residual is formed
-  // in row order first: summing it aggregate by aggregate straight from A (no stored residual)
-  // measured 2x slower, as the rows of an aggregate are not contiguous in memory.
+// rc = P^T (r - A x).
+void KCycle::restrict_residual(int k, std::span<const double> r, std::span<const double> x) {
+  const Level& l = h_.level(k);
+  Work& w = work_[k];
+  LevelCount& cnt = counts_[k];
+  const double n = static_cast<double>(x.size()), nc = static_cast<double>(w.rc.size());
+  if (fused_ && !upper_[k].m.row_ptr.empty()) {  // x is one forward sweep from zero
+    restrict_after_forward_sweep(upper_[k], x, w.rc);
+    ++cnt.restricted_passes;
+    cnt.vector_bytes += 8.0 * n + 8.0 * nc;  // x, rc
+    return;
+  }
+  // The residual is formed in row order first: summing it aggregate by aggregate straight from
+  // A (no stored residual) measured 2x slower, as the rows of an aggregate are not contiguous.
   level_residual(k, r, x, w.r);
-  const index_t nc = l.to_coarse.count;
+  ++cnt.matrix_passes;
+  cnt.vector_bytes += 24.0 * n;  // b, x, r
+  const index_t ncoarse = l.to_coarse.count;
   const index_t* mp = l.members_ptr.data();
   const index_t* mem = l.members.data();
-#pragma omp parallel for schedule(static) if (nc > detail::kParallelRows)
-  for (index_t c = 0; c < nc; ++c) {
+#pragma omp parallel for schedule(static) if (ncoarse > detail::kParallelRows)
+  for (index_t c = 0; c < ncoarse; ++c) {
     double s = 0;
     for (index_t m = mp[c]; m < mp[c + 1]; ++m) s += w.r[mem[m]];
     w.rc[c] = s;
   }
+  cnt.vector_bytes += 12.0 * n + 12.0 * nc;  // r and members; rc and members_ptr
+}
 
-  coarse_correction(k, w.rc, w.ec);
-
+// x += P e, e = c1 v + c2 d.
+void KCycle::prolongate(int k, const Correction& e, std::span<double> x) {
+  const Level& l = h_.level(k);
+  Work& w = work_[k];
+  LevelCount& cnt = counts_[k];
+  const double n = static_cast<double>(x.size()), nc = static_cast<double>(w.ec.size());
+  if (fused_) {
+    prolongate_add(l.to_coarse.aggregate, e.c1, e.v, e.c2, e.d, x);
+    cnt.vector_bytes += 20.0 * n + (e.d.empty() ? 8.0 : 16.0) * nc;  // aggregate, x; v (, d)
+    return;
+  }
+  // Form the correction as a coarse vector, then add it.
+  if (e.v.data() != w.ec.data()) {
+    if (!e.d.empty()) {
+      for (std::size_t i = 0; i < w.ec.size(); ++i) w.ec[i] = e.c1 * e.v[i] + e.c2 * e.d[i];
+      cnt.vector_bytes += 24.0 * nc;
+    } else if (e.c1 == 1.0) {
+      copy(e.v, w.ec);
+      cnt.vector_bytes += 16.0 * nc;
+    } else {
+      for (std::size_t i = 0; i < w.ec.size(); ++i) w.ec[i] = e.c1 * e.v[i];
+      cnt.vector_bytes += 16.0 * nc;
+    }
+  }
   // Prolongate: piecewise constant.
   const index_t* agg = l.to_coarse.aggregate.data();
   const double* ec = w.ec.data();
-#pragma omp parallel for schedule(static) if (a.rows > detail::kParallelRows)
-  for (index_t i = 0; i < a.rows; ++i)
+  const index_t rows = l.a.rows;
+#pragma omp parallel for schedule(static) if (rows > detail::kParallelRows)
+  for (index_t i = 0; i < rows; ++i)
     if (agg[i] >= 0) x[i] += ec[agg[i]];
-
-  for (int s = 0; s < p_.post_smooth; ++s) smooth(k, false, r, x);
+  cnt.vector_bytes += 20.0 * n + 8.0 * nc;  // aggregate, x; ec
 }
 
 // ec ~ A_{k+1}^{-1} rc: one application of the next level's cycle, accelerated by a second one
 // through a two-step FCG or GCR minimisation when the first leaves ||r_1|| > t ||rc||
-// (Notay & Vassilevski 2008, Algorithm 2.1).
-void KCycle::coarse_correction(int k, std::span<const double> rc, std::span<double> ec) {
+// (Notay & Vassilevski 2008, Algorithm 2.1). Returned as the combination c1 v + c2 d, which
+// the prolongation adds; ec is the plain correction's storage.
+KCycle::Correction KCycle::coarse_correction(int k, std::span<const double> rc,
+                                             std::span<double> ec) {
   const int c = k + 1;
   Work& w = work_[k];
   if (!inner_iterations_[k]) {
     cycle(c, rc, ec);
-    return;
+    return {1.0, ec, 0.0, {}};
   }
+  const Level& lc = h_.level(c);
+  LevelCount& cnt = counts_[c];
+  const double nc = static_cast<double>(rc.size());
   cycle(c, rc, w.v);
-  level_spmv(c, w.v, w.w);
   // First step: ec = a1 v with a1 from the A-norm (FCG) or residual-norm (GCR) minimisation.
   const std::span<const double> t1 = use_fcg_ ? std::span<const double>(w.v) : w.w;
   double d1[3];  // ||rc||^2, t1 . w, t1 . rc
-  dots({{rc, rc}, {t1, w.w}, {t1, rc}}, d1);
-  const double rc_norm = std::sqrt(d1[0]), denom1 = d1[1];
-  if (!(denom1 > 0) || !std::isfinite(denom1)) {  // degenerate: keep the plain correction
-    copy(w.v, ec);
-    return;
+  ++cnt.matrix_passes;
+  if (fused_) {  // w = A v and the inner products in one pass
+    spmv_dots(lc.a.view(), lc.val32, w.v, w.w, {{rc, rc}, {t1, w.w}, {t1, rc}}, d1);
+    cnt.vector_bytes += 24.0 * nc;  // v, w, rc
+  } else {
+    level_spmv(c, w.v, w.w);
+    dots({{rc, rc}, {t1, w.w}, {t1, rc}}, d1);
+    cnt.vector_bytes += 16.0 * nc + (use_fcg_ ? 24.0 : 16.0) * nc;
   }
+  const double rc_norm = std::sqrt(d1[0]), denom1 = d1[1];
+  if (!(denom1 > 0) || !std::isfinite(denom1)) return {1.0, w.v, 0.0, {}};  // degenerate: plain
   const double a1 = d1[2] / denom1;
   std::span<double> r1 = w.q;  // r1 = rc - a1 w, until q = A d overwrites it
-  for (std::size_t i = 0; i < r1.size(); ++i) r1[i] = rc[i] - a1 * w.w[i];
-  const double r1_norm = norm2(r1);
-  if (r1_norm <= p_.kcycle_threshold * rc_norm) {
-    for (std::size_t i = 0; i < ec.size(); ++i) ec[i] = a1 * w.v[i];
-    return;
+  double r1_norm;
+  if (fused_) {
+    r1_norm = std::sqrt(xpay_norm2(rc, -a1, w.w, r1));
+    cnt.vector_bytes += 24.0 * nc;
+  } else {
+    for (std::size_t i = 0; i < r1.size(); ++i) r1[i] = rc[i] - a1 * w.w[i];
+    r1_norm = norm2(r1);
+    cnt.vector_bytes += 32.0 * nc;
   }
+  if (r1_norm <= p_.kcycle_threshold * rc_norm) return {a1, w.v, 0.0, {}};
   // Second step: d = B r1; ec = c1 v + c2 d with the residual rc - A ec orthogonal to
   // {v, d} (Galerkin: FCG for a symmetric A) or to {A v, A d} (minimal residual: GCR).
   cycle(c, r1, w.d);
-  level_spmv(c, w.d, w.q);  // q = A d; r1 is no longer needed
   const std::span<const double> tv = use_fcg_ ? std::span<const double>(w.v) : w.w;
   const std::span<const double> td = use_fcg_ ? std::span<const double>(w.d) : w.q;
   double g[6];
-  dots({{tv, w.w}, {tv, w.q}, {td, w.w}, {td, w.q}, {tv, rc}, {td, rc}}, g);
+  ++cnt.matrix_passes;
+  if (fused_) {  // q = A d (r1 is no longer needed) and the inner products in one pass
+    spmv_dots(lc.a.view(), lc.val32, w.d, w.q,
+              {{tv, w.w}, {tv, w.q}, {td, w.w}, {td, w.q}, {tv, rc}, {td, rc}}, g);
+    cnt.vector_bytes += 16.0 * nc + (use_fcg_ ? 24.0 : 16.0) * nc;
+  } else {
+    level_spmv(c, w.d, w.q);
+    dots({{tv, w.w}, {tv, w.q}, {td, w.w}, {td, w.q}, {tv, rc}, {td, rc}}, g);
+    cnt.vector_bytes += 16.0 * nc + (use_fcg_ ? 40.0 : 24.0) * nc;
+  }
   const double g11 = g[0], g12 = g[1], g21 = g[2], g22 = g[3], f1 = g[4], f2 = g[5];
   const double det = g11 * g22 - g12 * g21;
-  if (!(std::abs(det) > 1e-14 * std::abs(g11 * g22)) || !std::isfinite(det)) {
-    for (std::size_t i = 0; i < ec.size(); ++i) ec[i] = a1 * w.v[i];
-    return;
-  }
+  if (!(std::abs(det) > 1e-14 * std::abs(g11 * g22)) || !std::isfinite(det))
+    return {a1, w.v, 0.0, {}};
   const double c1 = (f1 * g22 - g12 * f2) / det, c2 = (g11 * f2 - g21 * f1) / det;
-  for (std::size_t i = 0; i < ec.size(); ++i) ec[i] = c1 * w.v[i] + c2 * w.d[i];
+  return {c1, w.v, c2, w.d};
 }
 
 }  // namespace pamg

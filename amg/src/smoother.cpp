@@ -22,8 +22,10 @@ SmootherBlocks color_blocks(const CsrView& a, int block_rows) {
     used.clear();
     const index_t lo = blk * block_rows, hi = std::min(n, lo + block_rows);
     for (offset_t k = a.row_ptr[lo]; k < a.row_ptr[hi]; ++k) {
+      // Most columns lie in the row's own block: test that first, without a division.
+      if (a.col[k] >= lo && a.col[k] < hi) continue;
       const index_t other = a.col[k] / block_rows;
-      if (other != blk && color[other] >= 0 && seen_by[color[other]] != blk) {
+      if (color[other] >= 0 && seen_by[color[other]] != blk) {
         seen_by[color[other]] = blk;
         used.push_back(color[other]);
       }

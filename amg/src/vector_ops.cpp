@@ -12,7 +12,7 @@ namespace pamg {
 namespace {
 // Reductions are summed chunk by chunk in a fixed order: the chunk size, not the thread count,
 // decides the rounding, so 1 and 2 threads give bitwise the same result.
-constexpr std::size_t kChunk = 4096;
+constexpr std::size_t kChunk = kDotChunk;
 }  // namespace
 
 void dots(std::initializer_list<DotPair> pairs, double* out) {
@@ -71,6 +71,28 @@ double axpy_norm2(double a, std::span<const double> x, std::span<double> y) {
     for (std::size_t i = b; i < e; ++i) {
       y[i] += a * x[i];
       s += y[i] * y[i];
+    }
+    part[c] = s;
+  }
+  double s = 0.0;
+  for (std::size_t c = 0; c < chunks; ++c) s += part[c];
+  return s;
+}
+
+double xpay_norm2(std::span<const double> x, double a, std::span<const double> y,
+                  std::span<double> z) {
+  const std::size_t n = z.size();
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  thread_local std::vector<double> partial;
+  partial.assign(std::max<std::size_t>(chunks, 1), 0.0);
+  double* part = partial.data();
+#pragma omp parallel for schedule(static) if (static_cast<std::ptrdiff_t>(n) > detail::kParallelEntries)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
+    double s = 0.0;
+    for (std::size_t i = b; i < e; ++i) {
+      z[i] = x[i] + a * y[i];
+      s += z[i] * z[i];
     }
     part[c] = s;
   }

@@ -40,17 +40,54 @@ void gauss_seidel_backward(const CsrView& a, std::span<const float> val32,
                            std::span<const double> inv_diag, std::span<const double> b,
                            std::span<double> x, const SmootherBlocks& blocks);
 
+struct RestrictedUpper;  // cycle_kernels.hpp
+
 class KCycle final : public Preconditioner {
  public:
-  // Keeps a reference to the hierarchy, which must outlive the cycle.
+  // Keeps a reference to the hierarchy, which must outlive the cycle; the cycle derives
+  // operators from its levels (the restricted upper parts below), so a hierarchy whose values
+  // change (refresh, remap) needs a new cycle, as pamg::Solver does.
   KCycle(Hierarchy& h, const CycleParams& p);
+  ~KCycle() override;
   void apply(std::span<const double> r, std::span<double> z) override;
   bool is_linear() const override { return false; }
+
+  // The fused passes (docs/solver.md, "Cost of one K-cycle"): the residual after the first
+  // forward sweep restricted in one product with P^T U (cycle_kernels.hpp), the coarse
+  // correction's combination added during the prolongation, the inner products of the inner
+  // iterations summed in the products that precede them. On by default; off gives the cycle
+  // as it was before them (kept to measure against: pamg-bench cycle-cost, and for the tests).
+  // The two agree to rounding (the restricted residual is summed in another order).
+  void set_fused(bool on) { fused_ = on; }
+  bool fused() const { return fused_; }
+
+  // What the cycle did per level since construction or reset_counts(): the passes over the
+  // level's matrix and the vector traffic of its loops by a model (each vector or index entry
+  // read or written once: 8 bytes a double, 4 an index; gathers of neighbours from cache; no
+  // write-allocate), so that bytes = matrix_passes x matrix bytes + restricted_passes x
+  // restricted_bytes(k) + vector_bytes. The coarsest level's direct solve is not counted.
+  struct LevelCount {
+    long long visits = 0;             // cycles entered at this level
+    long long matrix_passes = 0;      // sweeps, residuals and products over the level's matrix
+    long long restricted_passes = 0;  // products with the level's restricted upper part
+    double vector_bytes = 0;
+  };
+  const std::vector<LevelCount>& counts() const { return counts_; }
+  void reset_counts();
+  // One pass over level k's restricted upper part (0 when it has none).
+  double restricted_bytes(int k) const;
 
  private:
   struct Work {
     std::vector<double> r;                    // residual of this level
     std::vector<double> rc, ec, v, w, d, q;  // sized by the next level
+  };
+  // The coarse correction as c1 v + c2 d (d empty: c1 v), not yet formed.
+  struct Correction {
+    double c1 = 1.0;
+    std::span<const double> v;
+    double c2 = 0.0;
+    std::span<const double> d;
   };
   void cycle(int k, std::span<const double> r, std::span<double> x);
   // The level's sweeps, residual and product, in single precision where the level has val32.
@@ -58,14 +95,19 @@ class KCycle final : public Preconditioner {
   void level_residual(int k, std::span<const double> b, std::span<const double> x,
                       std::span<double> r) const;
   void level_spmv(int k, std::span<const double> x, std::span<double> y) const;
-  void coarse_correction(int k, std::span<const double> rc, std::span<double> ec);
+  Correction coarse_correction(int k, std::span<const double> rc, std::span<double> ec);
+  void restrict_residual(int k, std::span<const double> r, std::span<const double> x);
+  void prolongate(int k, const Correction& e, std::span<double> x);
 
   Hierarchy& h_;
   CycleParams p_;
   bool use_fcg_ = true;
+  bool fused_ = true;
   std::vector<Work> work_;
   std::vector<bool> inner_iterations_;  // per level: accelerate the correction from level k+1
   std::vector<SmootherBlocks> blocks_;  // per level
+  std::vector<RestrictedUpper> upper_;  // per level with a next one, when pre_smooth == 1
+  std::vector<LevelCount> counts_;
 };
 
 }  // namespace pamg

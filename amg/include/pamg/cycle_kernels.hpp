@@ -1,0 +1,51 @@
+#pragma once
+// The fused kernels of the K-cycle (kcycle.cpp): each replaces a sequence of passes over a level
+// by one. Public so that tests can hold each against the sequence it replaces
+// (tests/amg/test_cycle_kernels.cpp); docs/solver.md, "Cost of one K-cycle", has the measurements.
+#include <initializer_list>
+#include <span>
+#include <vector>
+
+#include "pamg/csr.hpp"
+#include "pamg/kcycle.hpp"
+#include "pamg/vector_ops.hpp"
+
+namespace pamg {
+
+// The residual after the first forward sweep, restricted, as one product.
+// A forward Gauss-Seidel sweep from x = 0 solves (D + L) x = b, L the entries whose column the
+// sweep relaxes before their row; so afterwards b - A x = -U x, U the entries relaxed after their
+// row (a later row of the same block, or a block later in the sweep: the order of sb.blocks), and
+// the restricted residual is rc = -(P^T U) x. P^T U has one row per aggregate, the later
+// entries of its rows (columns not merged: see restricted_upper): on the seed's MPS matrix 46 %
+// of A's entries, read once in place of A (the residual), of the fine residual vector written
+// and gathered again (the restriction).
+struct RestrictedUpper {
+  CsrMatrix m;               // nc x n; the aggregate's rows' entries of -U, in member order
+  std::vector<float> val32;  // the values in single precision (then m.val is empty)
+  double bytes() const;      // one pass over it: values, columns, row pointers
+};
+// val32: the level's values in single precision (the sweeps read them), or empty (double).
+// members_ptr/members: the aggregates' fine rows (Level::members_ptr, Level::members).
+RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
+                                 const SmootherBlocks& sb, std::span<const index_t> members_ptr,
+                                 std::span<const index_t> members);
+// rc = -(P^T U) x: the restricted b - A x after the forward sweep from zero that produced x.
+void restrict_after_forward_sweep(const RestrictedUpper& ru, std::span<const double> x,
+                                  std::span<double> rc);
+
+// x_i += c1 v_a + c2 d_a with a = aggregate[i] (rows outside every aggregate, a = -1, keep x_i;
+// d empty: x_i += c1 v_a): the piecewise-constant prolongation of the coarse correction
+// c1 v + c2 d added to x without forming the correction as a coarse vector. Bitwise equal to
+// ec = c1 v + c2 d followed by x_i += ec_a.
+void prolongate_add(std::span<const index_t> aggregate, double c1, std::span<const double> v,
+                    double c2, std::span<const double> d, std::span<double> x);
+
+// y = A x (values from val32 when not empty, else a.val), then out[p] = pairs[p].x . pairs[p].y
+// summed in the fixed chunks of dots(); the pairs may read y. The product and the inner products
+// that follow it in one pass (each chunk's y is still in cache): bitwise equal to the product
+// followed by dots(). At most 8 pairs, each of a.rows entries.
+void spmv_dots(const CsrView& a, std::span<const float> val32, std::span<const double> x,
+               std::span<double> y, std::initializer_list<DotPair> pairs, double* out);
+
+}  // namespace pamg

@@ -1,0 +1,181 @@
+// The fused kernels of the K-cycle (see cycle_kernels.hpp).
+#include "pamg/cycle_kernels.hpp"
+
+#include <algorithm>
+
+#include "pamg/error.hpp"
+#include "parallel.hpp"
+
+namespace pamg {
+
+double RestrictedUpper::bytes() const {
+  const double value_bytes = val32.empty() ? sizeof(double) : sizeof(float);
+  return static_cast<double>(m.nnz()) * (value_bytes + sizeof(index_t)) +
+         static_cast<double>(m.row_ptr.size()) * sizeof(offset_t);
+}
+
+RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
+                                 const SmootherBlocks& sb, std::span<const index_t> members_ptr,
+                                 std::span<const index_t> members) {
+  if (members_ptr.empty()) throw Error("restricted_upper: no aggregates");
+  if (!val32.empty() && static_cast<offset_t>(val32.size()) != a.nnz())
+    throw Error("restricted_upper: the float values do not match the matrix");
+  const index_t n = a.rows, br = sb.block_rows;
+  const index_t nc = static_cast<index_t>(members_ptr.size()) - 1;
+  // Position of each block in the forward sweep: the colours in turn, the blocks of a colour in
+  // the order of sb.blocks (the order of the sweep on one thread; blocks of one colour are not
+  // coupled, so any order among them gives the same sweep).
+  std::vector<index_t> rank(sb.blocks.size());
+  for (std::size_t q = 0; q < sb.blocks.size(); ++q) rank[sb.blocks[q]] = static_cast<index_t>(q);
+  const offset_t* rp = a.row_ptr.data();
+  const index_t* col = a.col.data();
+  // Relaxed after row i: later in i's block, or in a block later in the sweep. Most columns lie
+  // in the row's own block, tested first without a division.
+  auto later = [&](index_t i, index_t j) {
+    const index_t lo = i / br * br;
+    return j >= lo && j - lo < br ? j > i : rank[j / br] > rank[i / br];
+  };
+  const bool parallel = n > detail::kParallelRows;
+  // Each aggregate's row holds its rows' later entries one after the other, in member order:
+  // columns are not merged, so that the rows of A are read once in order (twice: count, copy)
+  // and each row's entries go to a place known in advance. Merging them per column saves 40 % of
+  // the entries on the seed's matrix but cost 3x the build (a search per entry), more than it
+  // saves over the applications of one solve.
+  std::vector<offset_t> start(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static) if (parallel)
+  for (index_t i = 0; i < n; ++i) {
+    offset_t count = 0;
+    for (offset_t k = rp[i]; k < rp[i + 1]; ++k) count += later(i, col[k]) ? 1 : 0;
+    start[i] = count;
+  }
+  RestrictedUpper ru;
+  ru.m.rows = nc;
+  ru.m.cols = a.cols;
+  ru.m.row_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
+  std::vector<char> member(static_cast<std::size_t>(n), 0);
+  offset_t at = 0;
+  for (index_t c = 0; c < nc; ++c) {
+    for (index_t m = members_ptr[c]; m < members_ptr[c + 1]; ++m) {
+      const offset_t count = start[members[m]];
+      start[members[m]] = at;
+      member[members[m]] = 1;
+      at += count;
+    }
+    ru.m.row_ptr[c + 1] = at;
+  }
+  const bool single = !val32.empty();
+  ru.m.col.resize(at);
+  (single ? ru.val32.resize(at) : ru.m.val.resize(at));
+  index_t* out_col = ru.m.col.data();
+  double* out_val = ru.m.val.data();
+  float* out_val32 = ru.val32.data();
+#pragma omp parallel for schedule(static) if (parallel)
+  for (index_t i = 0; i < n; ++i) {
+    if (!member[i]) continue;
+    offset_t e = start[i];
+    for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
+      if (!later(i, col[k])) continue;
+      out_col[e] = col[k];
+      if (single)
+        out_val32[e] = -val32[k];
+      else
+        out_val[e] = -a.val[k];
+      ++e;
+    }
+  }
+  return ru;
+}
+
+namespace {
+
+template <class V>
+void restrict_impl(const RestrictedUpper& ru, const V* val, const double* x, double* rc) {
+  const offset_t* rp = ru.m.row_ptr.data();
+  const index_t* col = ru.m.col.data();
+  const index_t nc = ru.m.rows;
+  // Parallel as the fine level's loops (the columns are fine rows): parallel.hpp.
+#pragma omp parallel for schedule(static) if (ru.m.cols > detail::kParallelRows)
+  for (index_t c = 0; c < nc; ++c) {
+    double s = 0.0;
+    for (offset_t k = rp[c]; k < rp[c + 1]; ++k) s += static_cast<double>(val[k]) * x[col[k]];
+    rc[c] = s;
+  }
+}
+
+template <class V>
+void spmv_dots_impl(const CsrView& a, const V* val, const double* x, double* y,
+                    const DotPair* pr, std::size_t np, double* out) {
+  const std::size_t n = static_cast<std::size_t>(a.rows);
+  const std::size_t chunks = (n + kDotChunk - 1) / kDotChunk;
+  thread_local std::vector<double> partial;
+  partial.assign(std::max<std::size_t>(chunks, 1) * np, 0.0);
+  double* part = partial.data();
+  const offset_t* rp = a.row_ptr.data();
+  const index_t* col = a.col.data();
+#pragma omp parallel for schedule(static) if (static_cast<std::ptrdiff_t>(n) > detail::kParallelEntries)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t b = c * kDotChunk, e = std::min(n, b + kDotChunk);
+    for (std::size_t i = b; i < e; ++i) {
+      double s = 0.0;
+      for (offset_t k = rp[i]; k < rp[i + 1]; ++k) s += static_cast<double>(val[k]) * x[col[k]];
+      y[i] = s;
+    }
+    for (std::size_t p = 0; p < np; ++p) {  // the chunk of y is still in cache
+      const double* u = pr[p].x.data();
+      const double* w = pr[p].y.data();
+      double s = 0.0;
+      for (std::size_t i = b; i < e; ++i) s += u[i] * w[i];
+      part[c * np + p] = s;
+    }
+  }
+  for (std::size_t p = 0; p < np; ++p) {
+    double s = 0.0;
+    for (std::size_t c = 0; c < chunks; ++c) s += part[c * np + p];
+    out[p] = s;
+  }
+}
+
+}  // namespace
+
+void restrict_after_forward_sweep(const RestrictedUpper& ru, std::span<const double> x,
+                                  std::span<double> rc) {
+  if (x.size() != static_cast<std::size_t>(ru.m.cols) ||
+      rc.size() != static_cast<std::size_t>(ru.m.rows))
+    throw Error("restrict_after_forward_sweep: vector sizes do not match");
+  if (ru.val32.empty())
+    restrict_impl(ru, ru.m.val.data(), x.data(), rc.data());
+  else
+    restrict_impl(ru, ru.val32.data(), x.data(), rc.data());
+}
+
+void prolongate_add(std::span<const index_t> aggregate, double c1, std::span<const double> v,
+                    double c2, std::span<const double> d, std::span<double> x) {
+  const index_t* agg = aggregate.data();
+  const double* vp = v.data();
+  const double* dp = d.data();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(x.size());
+  if (!d.empty()) {
+#pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      if (agg[i] >= 0) x[i] += c1 * vp[agg[i]] + c2 * dp[agg[i]];
+  } else if (c1 == 1.0) {
+#pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      if (agg[i] >= 0) x[i] += vp[agg[i]];
+  } else {
+#pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      if (agg[i] >= 0) x[i] += c1 * vp[agg[i]];
+  }
+}
+
+void spmv_dots(const CsrView& a, std::span<const float> val32, std::span<const double> x,
+               std::span<double> y, std::initializer_list<DotPair> pairs, double* out) {
+  if (pairs.size() > 8) throw Error("spmv_dots: at most 8 pairs");
+  if (val32.empty())
+    spmv_dots_impl(a, a.val.data(), x.data(), y.data(), pairs.begin(), pairs.size(), out);
+  else
+    spmv_dots_impl(a, val32.data(), x.data(), y.data(), pairs.begin(), pairs.size(), out);
+}
+
+}  // namespace pamg
