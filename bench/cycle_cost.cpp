@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -43,12 +44,20 @@ struct CycleCostOptions {
   std::string matrix_name;  // its name in the CSV (default: the file's stem)
   long long n = 1000000;
   int repeats = 5;
+  int solve_repeats = 3;
   double stream_mb = 256;  // per array
   std::string csv, levels_csv, commit;
 };
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+// CPU seconds of the process (all its threads): on a loaded machine a descheduled run loses
+// wall time but not CPU time, so at 1 thread the CPU-time ratios are the steadier ones.
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "nan"; }
 std::string load1() {
   std::ifstream in("/proc/loadavg");
@@ -59,6 +68,7 @@ std::string load1() {
 
 struct Stream {
   double copy = 0, triad = 0;  // bytes per second: 16 per element for copy, 24 for triad
+  double triad_cpu = 0;        // bytes per CPU second of all threads, times the threads
 };
 // STREAM's copy and triad (McCalpin), best of `repeats`, counting no write-allocate traffic as
 // the cycle's model does not.
@@ -68,19 +78,22 @@ Stream measure_stream(double mb, int repeats) {
   const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < sn; ++i) a[i] = 1.0, b[i] = 2.0, c[i] = 0.5;
-  double tc = INFINITY, tt = INFINITY;
+  double tc = INFINITY, tt = INFINITY, ttc = INFINITY;
   for (int r = 0; r < repeats; ++r) {
     auto t = Clock::now();
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t i = 0; i < sn; ++i) c[i] = b[i];
     tc = std::min(tc, since(t));
     t = Clock::now();
+    const double c0 = cpu_now();
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t i = 0; i < sn; ++i) a[i] = b[i] + 3.0 * c[i];
     tt = std::min(tt, since(t));
+    ttc = std::min(ttc, cpu_now() - c0);
   }
   if (a[n / 2] != 2.0 + 3.0 * 2.0) throw Error("cycle-cost: the stream triad computed a wrong value");
-  return {16.0 * static_cast<double>(n) / tc, 24.0 * static_cast<double>(n) / tt};
+  return {16.0 * static_cast<double>(n) / tc, 24.0 * static_cast<double>(n) / tt,
+          24.0 * static_cast<double>(n) / ttc * omp_get_max_threads()};
 }
 
 CsrMatrix make_matrix(const std::string& name, long long n) {
@@ -110,6 +123,7 @@ std::vector<double> level_bytes(const Hierarchy& h, const KCycle& kc) {
 }
 
 struct PathResult {
+  double cycle_cpu = INFINITY, solve_cpu = INFINITY;
   double cycle_s = INFINITY, cycle_bytes = 0, iteration_s = 0, iteration_bytes = 0, solve_s = 0;
   int iterations = 0;
   double residual = 0;
@@ -135,7 +149,9 @@ int run_cycle_cost(const CycleCostOptions& o) {
                  "relative_residual", "iteration_s", "iteration_bytes", "iteration_frac_triad",
                  "iteration_spmv_eq_time", "solve_s", "cycle_speedup_vs_unfused",
                  "iteration_speedup_vs_unfused", "cycle_build_s", "cycle_build_s_unfused",
-                 "restricted_MB", "load1"});
+                 "restricted_MB", "stream_triad_cpu_GBs", "spmv_cpu_s", "cycle_cpu_s",
+                 "spmv_eq_cpu", "iteration_cpu_s", "iteration_spmv_eq_cpu",
+                 "cycle_cpu_speedup_vs_unfused", "iteration_cpu_speedup_vs_unfused", "load1"});
   std::unique_ptr<CsvWriter> lcsv;
   if (!o.levels_csv.empty())
     lcsv = std::make_unique<CsvWriter>(
@@ -172,11 +188,13 @@ int run_cycle_cost(const CycleCostOptions& o) {
     std::uniform_real_distribution<double> u(-1, 1);
     for (double& v : x) v = u(rng);
     // The fine-level SpMV in double: the unit of the SpMV-equivalents.
-    double spmv_s = INFINITY;
+    double spmv_s = INFINITY, spmv_cpu = INFINITY;
     for (int r = 0; r < 2 * o.repeats; ++r) {
       t0 = Clock::now();
+      const double c0 = cpu_now();
       spmv(a.view(), x, y);
       spmv_s = std::min(spmv_s, since(t0));
+      spmv_cpu = std::min(spmv_cpu, cpu_now() - c0);
     }
     const double spmv_bytes = static_cast<double>(a.nnz()) * (sizeof(double) + sizeof(index_t)) +
                               static_cast<double>(n + 1) * sizeof(offset_t) + 16.0 * n;
@@ -187,21 +205,26 @@ int run_cycle_cost(const CycleCostOptions& o) {
         kc.set_fused(p == 1);
         kc.reset_counts();
         t0 = Clock::now();
+        const double c0 = cpu_now();
         kc.apply(y, z);
         res[p].cycle_s = std::min(res[p].cycle_s, since(t0));
+        res[p].cycle_cpu = std::min(res[p].cycle_cpu, cpu_now() - c0);
         res[p].counts = kc.counts();
         res[p].bytes = level_bytes(h, kc);
       }
     // BiCGSTAB to 1e-8 from x = 0 with b = 1, the cycle's traffic in the solve averaged per
-    // application. The iteration's own vector work: 160 bytes per row (its 20 vector streams).
-    for (int r = 0; r < std::max(1, o.repeats / 2); ++r)
+    // application. The iteration's own vector work: 144 bytes per row (its 18 vector streams
+    // beside the two products; krylov.cpp fuses two inner products into them, on both paths).
+    for (int r = 0; r < o.solve_repeats; ++r)
       for (int p = 0; p < 2; ++p) {
         kc.set_fused(p == 1);
         kc.reset_counts();
         std::vector<double> b(n, 1.0), xs(n, 0.0);
         SolveReport rep;
+        const double c0 = cpu_now();
         krylov_solve(a.view(), kc, b, xs, params.krylov, rep);
         PathResult& q = res[p];
+        q.solve_cpu = std::min(q.solve_cpu, cpu_now() - c0);
         if (r == 0 || rep.solve_seconds < q.solve_s) q.solve_s = rep.solve_seconds;
         q.iterations = rep.iterations;
         q.residual = rep.relative_residual;
@@ -209,7 +232,7 @@ int run_cycle_cost(const CycleCostOptions& o) {
         double all = 0;
         for (double v : lb) all += v;
         const double applications = static_cast<double>(kc.counts()[0].visits);
-        q.iteration_bytes = 2.0 * all / std::max(applications, 1.0) + 2.0 * spmv_bytes + 160.0 * n;
+        q.iteration_bytes = 2.0 * all / std::max(applications, 1.0) + 2.0 * spmv_bytes + 144.0 * n;
       }
     for (int p = 0; p < 2; ++p) {
       PathResult& q = res[p];
@@ -231,8 +254,11 @@ int run_cycle_cost(const CycleCostOptions& o) {
                num(q.iteration_bytes / q.iteration_s / st.triad), num(q.iteration_s / spmv_s),
                num(q.solve_s), num(res[0].cycle_s / q.cycle_s),
                num(res[0].iteration_s / q.iteration_s), num(p == 1 ? build_s : build_plain_s),
-               num(build_plain_s), num(restricted * 1e-6),
-               load1()});
+               num(build_plain_s), num(restricted * 1e-6), num(st.triad_cpu * 1e-9),
+               num(spmv_cpu), num(q.cycle_cpu), num(q.cycle_cpu / spmv_cpu),
+               num(q.solve_cpu / std::max(q.iterations, 1)),
+               num(q.solve_cpu / std::max(q.iterations, 1) / spmv_cpu),
+               num(res[0].cycle_cpu / q.cycle_cpu), num(res[0].solve_cpu / q.solve_cpu), load1()});
       fmt::print("{:>14} {:>8}: cycle {:.4f} s = {:.1f} SpMV (model {:.1f}), {:.0f} % of triad;"
                  " iteration {:.4f} s = {:.1f} SpMV, {} it, res {:.2e}\n",
                  name, path, q.cycle_s, q.cycle_s / spmv_s, q.cycle_bytes / spmv_bytes,
@@ -249,10 +275,12 @@ int run_cycle_cost(const CycleCostOptions& o) {
                      num(c.vector_bytes), num(q.bytes[k])});
         }
     }
-    fmt::print("{:>14}: SpMV {:.4f} s ({:.0f} % of triad), fused/unfused cycle {:.3f}, "
-               "iteration {:.3f}; cycle build {:.1f} SpMV ({:.1f} without P^T U), P^T U {:.1f} MB\n",
+    fmt::print("{:>14}: SpMV {:.4f} s ({:.0f} % of triad), fused/unfused cycle {:.3f} (cpu {:.3f}), "
+               "iteration {:.3f} (cpu {:.3f}); cycle build {:.1f} SpMV ({:.1f} without P^T U), "
+               "P^T U {:.1f} MB\n",
                name, spmv_s, 100 * spmv_bytes / spmv_s / st.triad,
-               res[1].cycle_s / res[0].cycle_s, res[1].iteration_s / res[0].iteration_s,
+               res[1].cycle_s / res[0].cycle_s, res[1].cycle_cpu / res[0].cycle_cpu,
+               res[1].iteration_s / res[0].iteration_s, res[1].solve_cpu / res[0].solve_cpu,
                build_s / spmv_s, build_plain_s / spmv_s, restricted * 1e-6);
     std::fflush(stdout);
   }
@@ -274,6 +302,10 @@ void add_cycle_cost(CLI::App& app, int& exit_code) {
   sub->add_option("--matrix-name", o->matrix_name, "the file's name in the CSV (default: stem)");
   sub->add_option("--n", o->n, "rows of the generated problems")->capture_default_str();
   sub->add_option("--repeats", o->repeats, "timed runs of each measurement; the fastest is kept")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--solve-repeats", o->solve_repeats,
+                  "BiCGSTAB solves per path (alternating); the fastest gives the iteration time")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub->add_option("--stream-mb", o->stream_mb, "MB per stream array (far beyond the caches)")

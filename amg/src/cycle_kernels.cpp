@@ -2,16 +2,44 @@
 #include "pamg/cycle_kernels.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <new>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 #include "pamg/error.hpp"
 #include "parallel.hpp"
 
 namespace pamg {
 
+namespace detail {
+
+void* huge_page_alloc(std::size_t bytes) {
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  void* p = nullptr;
+  if (bytes >= 2 * kHuge) {
+    const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+    p = std::aligned_alloc(kHuge, rounded);
+#ifdef __linux__
+    if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure is harmless
+#endif
+  } else {
+    p = std::malloc(bytes > 0 ? bytes : 1);
+  }
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+
+void huge_page_free(void* p) noexcept { std::free(p); }
+
+}  // namespace detail
+
 double RestrictedUpper::bytes() const {
   const double value_bytes = val32.empty() ? sizeof(double) : sizeof(float);
-  return static_cast<double>(m.nnz()) * (value_bytes + sizeof(index_t)) +
-         static_cast<double>(m.row_ptr.size()) * sizeof(offset_t);
+  return static_cast<double>(nnz()) * (value_bytes + sizeof(index_t)) +
+         static_cast<double>(row_ptr.size()) * sizeof(offset_t);
 }
 
 RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
@@ -41,7 +69,7 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
   // and each row's entries go to a place known in advance. Merging them per column saves 40 % of
   // the entries on the seed's matrix but cost 3x the build (a search per entry), more than it
   // saves over the applications of one solve.
-  std::vector<offset_t> start(static_cast<std::size_t>(n));
+  detail::HugeVector<offset_t> start(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static) if (parallel)
   for (index_t i = 0; i < n; ++i) {
     offset_t count = 0;
@@ -49,9 +77,9 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
     start[i] = count;
   }
   RestrictedUpper ru;
-  ru.m.rows = nc;
-  ru.m.cols = a.cols;
-  ru.m.row_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
+  ru.rows = nc;
+  ru.cols = a.cols;
+  ru.row_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
   std::vector<char> member(static_cast<std::size_t>(n), 0);
   offset_t at = 0;
   for (index_t c = 0; c < nc; ++c) {
@@ -61,13 +89,13 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
       member[members[m]] = 1;
       at += count;
     }
-    ru.m.row_ptr[c + 1] = at;
+    ru.row_ptr[c + 1] = at;
   }
   const bool single = !val32.empty();
-  ru.m.col.resize(at);
-  (single ? ru.val32.resize(at) : ru.m.val.resize(at));
-  index_t* out_col = ru.m.col.data();
-  double* out_val = ru.m.val.data();
+  ru.col.resize(at);
+  (single ? ru.val32.resize(at) : ru.val.resize(at));
+  index_t* out_col = ru.col.data();
+  double* out_val = ru.val.data();
   float* out_val32 = ru.val32.data();
 #pragma omp parallel for schedule(static) if (parallel)
   for (index_t i = 0; i < n; ++i) {
@@ -90,11 +118,11 @@ namespace {
 
 template <class V>
 void restrict_impl(const RestrictedUpper& ru, const V* val, const double* x, double* rc) {
-  const offset_t* rp = ru.m.row_ptr.data();
-  const index_t* col = ru.m.col.data();
-  const index_t nc = ru.m.rows;
+  const offset_t* rp = ru.row_ptr.data();
+  const index_t* col = ru.col.data();
+  const index_t nc = ru.rows;
   // Parallel as the fine level's loops (the columns are fine rows): parallel.hpp.
-#pragma omp parallel for schedule(static) if (ru.m.cols > detail::kParallelRows)
+#pragma omp parallel for schedule(static) if (ru.cols > detail::kParallelRows)
   for (index_t c = 0; c < nc; ++c) {
     double s = 0.0;
     for (offset_t k = rp[c]; k < rp[c + 1]; ++k) s += static_cast<double>(val[k]) * x[col[k]];
@@ -139,11 +167,11 @@ void spmv_dots_impl(const CsrView& a, const V* val, const double* x, double* y,
 
 void restrict_after_forward_sweep(const RestrictedUpper& ru, std::span<const double> x,
                                   std::span<double> rc) {
-  if (x.size() != static_cast<std::size_t>(ru.m.cols) ||
-      rc.size() != static_cast<std::size_t>(ru.m.rows))
+  if (x.size() != static_cast<std::size_t>(ru.cols) ||
+      rc.size() != static_cast<std::size_t>(ru.rows))
     throw Error("restrict_after_forward_sweep: vector sizes do not match");
   if (ru.val32.empty())
-    restrict_impl(ru, ru.m.val.data(), x.data(), rc.data());
+    restrict_impl(ru, ru.val.data(), x.data(), rc.data());
   else
     restrict_impl(ru, ru.val32.data(), x.data(), rc.data());
 }

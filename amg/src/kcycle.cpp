@@ -1,6 +1,7 @@
 #include "pamg/kcycle.hpp"
 
 #include <cmath>
+#include <cstdlib>
 
 #include "pamg/cycle_kernels.hpp"
 #include "pamg/error.hpp"
@@ -16,6 +17,9 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p) : h_(h), p_(p) {
   // The Galerkin projection (FCG for SPD) measured better than GCR on both the symmetric and the
   // convection-diffusion test problems, so "automatic" takes it for every matrix.
   use_fcg_ = p.inner != InnerKrylov::gcr;
+  // Hidden switch for measurements through the whole stack (pamg-bench suite, pamg-solve): the
+  // cycle before its passes were fused. Not a tuning knob: both give the same iterations.
+  if (const char* e = std::getenv("PAMG_UNFUSED_CYCLE"); e != nullptr && e[0] == '1') fused_ = false;
   const int levels = h.num_levels();
   work_.resize(levels);
   upper_.resize(levels);
@@ -133,7 +137,7 @@ void KCycle::restrict_residual(int k, std::span<const double> r, std::span<const
   Work& w = work_[k];
   LevelCount& cnt = counts_[k];
   const double n = static_cast<double>(x.size()), nc = static_cast<double>(w.rc.size());
-  if (fused_ && !upper_[k].m.row_ptr.empty()) {  // x is one forward sweep from zero
+  if (fused_ && !upper_[k].row_ptr.empty()) {  // x is one forward sweep from zero
     restrict_after_forward_sweep(upper_[k], x, w.rc);
     ++cnt.restricted_passes;
     cnt.vector_bytes += 8.0 * n + 8.0 * nc;  // x, rc

@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "pamg/cycle_kernels.hpp"
 #include "pamg/error.hpp"
 #include "pamg/vector_ops.hpp"
 #include "parallel.hpp"
@@ -114,8 +115,8 @@ void bicgstab(const CsrView& a, Preconditioner& m, std::span<const double> b, st
 #pragma omp parallel for schedule(static) if (static_cast<std::ptrdiff_t>(n) > detail::kParallelEntries)
     for (std::size_t i = 0; i < n; ++i) p[i] = r[i] + beta * (p[i] - omega * v[i]);
     m.apply(p, y);
-    spmv(a, y, v);
-    const double rv = dot(rhat, v);
+    double rv;  // v = A y and (r^, v) in one pass (bitwise spmv then dot)
+    spmv_dots(a, {}, y, v, {{rhat, v}}, &rv);
     if (!finite(rv)) { mon.stop(StopReason::not_finite); return; }
     if (rv == 0) { mon.stop(StopReason::breakdown_rho); return; }
     alpha = rho / rv;
@@ -126,9 +127,8 @@ void bicgstab(const CsrView& a, Preconditioner& m, std::span<const double> b, st
       return;
     }
     m.apply(r, z);
-    spmv(a, z, t);
-    double tdots[2];
-    dots({{t, t}, {t, r}}, tdots);
+    double tdots[2];  // t = A z and its inner products in one pass
+    spmv_dots(a, {}, z, t, {{t, t}, {t, r}}, tdots);
     const double tt = tdots[0], ts = tdots[1];
     if (!finite(tt) || tt == 0) {  // keep the half step, which is still a valid iterate
       axpy(alpha, y, x);

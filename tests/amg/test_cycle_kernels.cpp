@@ -150,7 +150,7 @@ TEST(CycleKernels, RestrictedResidualMatchesResidualThenRestriction) {
               a.view(), single ? std::span<const float>(val32) : std::span<const float>(), sb,
               g.members_ptr, g.members);
           EXPECT_EQ(ru.val32.empty(), !single);
-          EXPECT_LT(ru.m.nnz(), a.nnz());  // only the later entries, each column once per row
+          EXPECT_LT(ru.nnz(), a.nnz());  // only the later entries
           pamg::restrict_after_forward_sweep(ru, x, rc);
           // The unfused residual includes s_i - a_ii x_i, zero in exact arithmetic; with float
           // values a_ii is rounded to float while 1/a_ii is not: a relative 6e-8 of b.
@@ -179,9 +179,9 @@ TEST(CycleKernels, RestrictedUpperDoesNotDependOnThreads) {
     built.push_back(pamg::restricted_upper(a.view(), {}, sb, g.members_ptr, g.members));
   }
   omp_set_num_threads(saved);
-  EXPECT_EQ(built[0].m.row_ptr, built[1].m.row_ptr);
-  EXPECT_EQ(built[0].m.col, built[1].m.col);
-  EXPECT_EQ(built[0].m.val, built[1].m.val);
+  EXPECT_EQ(built[0].row_ptr, built[1].row_ptr);
+  EXPECT_EQ(built[0].col, built[1].col);
+  EXPECT_EQ(built[0].val, built[1].val);
 }
 
 // x += P (c1 v + c2 d) without the coarse vector: bitwise ec = c1 v + c2 d, then x += P ec.

@@ -2,6 +2,7 @@
 // The fused kernels of the K-cycle (kcycle.cpp): each replaces a sequence of passes over a level
 // by one. Public so that tests can hold each against the sequence it replaces
 // (tests/amg/test_cycle_kernels.cpp); docs/solver.md, "Cost of one K-cycle", has the measurements.
+#include <cstddef>
 #include <initializer_list>
 #include <span>
 #include <vector>
@@ -20,10 +21,36 @@ namespace pamg {
 // entries of its rows (columns not merged: see restricted_upper): on the seed's MPS matrix 46 %
 // of A's entries, read once in place of A (the residual), of the fine residual vector written
 // and gathered again (the restriction).
+namespace detail {
+// Storage of the restricted upper parts. Arrays of 4 MB and more are aligned to 2 MB and
+// advised as transparent huge pages (Linux): first touching fresh memory costs a page fault
+// per 4 kB page, which on this project's virtual machines made building the arrays (48 MB at
+// 10^6 rows) cost more than filling them: 0.14 s against 4 ms for 48 MB in huge pages.
+void* huge_page_alloc(std::size_t bytes);
+void huge_page_free(void* p) noexcept;
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) { return static_cast<T*>(huge_page_alloc(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t) noexcept { huge_page_free(p); }
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
+};
+template <class T>
+using HugeVector = std::vector<T, HugePageAllocator<T>>;
+}  // namespace detail
+
 struct RestrictedUpper {
-  CsrMatrix m;               // nc x n; the aggregate's rows' entries of -U, in member order
-  std::vector<float> val32;  // the values in single precision (then m.val is empty)
-  double bytes() const;      // one pass over it: values, columns, row pointers
+  index_t rows = 0, cols = 0;  // aggregates x fine rows
+  detail::HugeVector<offset_t> row_ptr;
+  detail::HugeVector<index_t> col;
+  detail::HugeVector<double> val;    // the aggregate's rows' entries of -U, in member order
+  detail::HugeVector<float> val32;  // the values in single precision (then val is empty)
+  offset_t nnz() const { return row_ptr.empty() ? 0 : row_ptr.back(); }
+  double bytes() const;  // one pass over it: values, columns, row pointers
 };
 // val32: the level's values in single precision (the sweeps read them), or empty (double).
 // members_ptr/members: the aggregates' fine rows (Level::members_ptr, Level::members).

@@ -56,7 +56,8 @@ class KCycle final : public Preconditioner {
   // forward sweep restricted in one product with P^T U (cycle_kernels.hpp), the coarse
   // correction's combination added during the prolongation, the inner products of the inner
   // iterations summed in the products that precede them. On by default; off gives the cycle
-  // as it was before them (kept to measure against: pamg-bench cycle-cost, and for the tests).
+  // as it was before them (kept to measure against: pamg-bench cycle-cost, and for the tests;
+  // PAMG_UNFUSED_CYCLE=1 in the environment makes it the default of every new cycle).
   // The two agree to rounding (the restricted residual is summed in another order).
   void set_fused(bool on) { fused_ = on; }
   bool fused() const { return fused_; }
