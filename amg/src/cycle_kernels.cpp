@@ -63,17 +63,24 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
     const index_t lo = i / br * br;
     return j >= lo && j - lo < br ? j > i : rank[j / br] > rank[i / br];
   };
+  // With float values the sweep divides by the double a_ii but the unfused residual reads the
+  // float one: r_i = (a_ii - a32_ii) x_i - (U x)_i. That diagonal term (a relative 6e-8) is kept
+  // as one more entry, so that the fused residual is the unfused one up to the order of the sums.
+  const bool single = !val32.empty();
+  auto diagonal_rounding = [&](index_t i, offset_t k) {
+    return single && col[k] == i ? a.val[k] - static_cast<double>(val32[k]) : 0.0;
+  };
   const bool parallel = n > detail::kParallelRows;
   // Each aggregate's row holds its rows' later entries one after the other, in member order:
   // columns are not merged, so that the rows of A are read once in order (twice: count, copy)
-  // and each row's entries go to a place known in advance. Merging them per column saves 40 % of
-  // the entries on the seed's matrix but cost 3x the build (a search per entry), more than it
-  // saves over the applications of one solve.
+  // and each row's entries go to a place known in advance. Merging them per column saved 41 % of
+  // the entries on the seed's matrix, but needs a search per entry and built 1.4x slower.
   detail::HugeVector<offset_t> start(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static) if (parallel)
   for (index_t i = 0; i < n; ++i) {
     offset_t count = 0;
-    for (offset_t k = rp[i]; k < rp[i + 1]; ++k) count += later(i, col[k]) ? 1 : 0;
+    for (offset_t k = rp[i]; k < rp[i + 1]; ++k)
+      count += later(i, col[k]) || diagonal_rounding(i, k) != 0 ? 1 : 0;
     start[i] = count;
   }
   RestrictedUpper ru;
@@ -91,7 +98,6 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
     }
     ru.row_ptr[c + 1] = at;
   }
-  const bool single = !val32.empty();
   ru.col.resize(at);
   (single ? ru.val32.resize(at) : ru.val.resize(at));
   index_t* out_col = ru.col.data();
@@ -102,6 +108,11 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
     if (!member[i]) continue;
     offset_t e = start[i];
     for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
+      if (const double d = diagonal_rounding(i, k); d != 0) {
+        out_col[e] = i;
+        out_val32[e++] = static_cast<float>(d);
+        continue;
+      }
       if (!later(i, col[k])) continue;
       out_col[e] = col[k];
       if (single)

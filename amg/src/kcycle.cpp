@@ -25,6 +25,20 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p) : h_(h), p_(p) {
   upper_.resize(levels);
   counts_.resize(levels);
   inner_iterations_.assign(levels, false);
+  if (levels > 1 && h.has_coarse_solver() && h.symmetric()) {
+    const CsrMatrix& c = h.level(levels - 1).a;
+    bool zero_sums = true;
+    for (index_t i = 0; i < c.rows && zero_sums; ++i) {
+      double sum = 0, diag = 0;
+      for (offset_t q = c.row_ptr[i]; q < c.row_ptr[i + 1]; ++q) {
+        sum += c.val[q];
+        if (c.col[q] == i) diag = c.val[q];
+      }
+      zero_sums = std::abs(sum) <= 1e-10 * std::abs(diag);
+    }
+    constant_kernel_ = zero_sums;
+    if (constant_kernel_) coarse_rhs_.resize(c.rows);
+  }
   for (int k = 0; k < levels; ++k) {
     Work& w = work_[k];
     w.r.resize(h.level(k).a.rows);
@@ -114,7 +128,24 @@ void KCycle::cycle(int k, std::span<const double> r, std::span<double> x) {
   const int last = h_.num_levels() - 1;
   ++counts_[k].visits;
   if (k == last && h_.has_coarse_solver()) {
-    h_.coarse_solver().apply(r, x);
+    if (!constant_kernel_) {
+      h_.coarse_solver().apply(r, x);
+      return;
+    }
+    // A symmetric coarsest matrix whose rows sum to zero (pure Neumann) is singular with the
+    // constants as kernel, and its factorisation amplifies the rounding-level constant part of
+    // r into an arbitrary constant of x (measured: 10-100x the rest of the correction, and the
+    // solve's convergence then hangs on rounding luck). Solve in the complement of the kernel.
+    std::vector<double>& rr = coarse_rhs_;
+    double mean = 0;
+    for (double v : r) mean += v;
+    mean /= static_cast<double>(r.size());
+    for (std::size_t i = 0; i < r.size(); ++i) rr[i] = r[i] - mean;
+    h_.coarse_solver().apply(rr, x);
+    mean = 0;
+    for (double v : x) mean += v;
+    mean /= static_cast<double>(x.size());
+    for (double& v : x) v -= mean;
     return;
   }
   fill(x, 0.0);

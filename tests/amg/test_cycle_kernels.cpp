@@ -16,6 +16,7 @@
 #include "pamg/kcycle.hpp"
 #include "pamg/krylov.hpp"
 #include "pamg/vector_ops.hpp"
+#include "problems.hpp"
 
 namespace {
 
@@ -152,9 +153,10 @@ TEST(CycleKernels, RestrictedResidualMatchesResidualThenRestriction) {
           EXPECT_EQ(ru.val32.empty(), !single);
           EXPECT_LT(ru.nnz(), a.nnz());  // only the later entries
           pamg::restrict_after_forward_sweep(ru, x, rc);
-          // The unfused residual includes s_i - a_ii x_i, zero in exact arithmetic; with float
-          // values a_ii is rounded to float while 1/a_ii is not: a relative 6e-8 of b.
-          const double tol = (single ? 1e-6 : 1e-13) * max_abs(b) * 10;
+          // The two differ by the order of the sums and by s_i - a_ii x_i (zero in exact
+          // arithmetic); with float values the diagonal's rounding a_ii - a32_ii is an entry of
+          // the restricted part, so both agree to double rounding.
+          const double tol = 1e-12 * max_abs(b);
           double worst = 0;
           for (index_t c = 0; c < g.count; ++c) worst = std::max(worst, std::abs(rc[c] - rc_ref[c]));
           EXPECT_LE(worst, tol) << "seed " << seed << " blocks " << block_rows
@@ -325,4 +327,32 @@ TEST(CycleKernels, FusedCycleDoesNotDependOnThreads) {
   }
   omp_set_num_threads(saved);
   EXPECT_EQ(z[0], z[1]);
+}
+
+// The pure Neumann Laplacian (singular, constants in the kernel) with a right-hand side in the
+// range: the coarsest solve works in the complement of the constants, so the solve converges
+// whatever the rounding of the restricted residual. Before, its factorisation turned the
+// rounding-level constant part of the coarse right-hand side into arbitrary constants, and the
+// double-precision cycle (fused or not) and the fused single-precision one ended `not_finite`
+// after 450-490 iterations while the unfused single-precision one converged in 9.
+TEST(CycleKernels, NeumannConvergesOnEveryPath) {
+  const pamg::CsrMatrix a = pamg::testing::neumann_laplacian(100);
+  std::vector<double> xs(a.rows), b(a.rows);
+  for (index_t i = 0; i < a.rows; ++i) xs[i] = std::sin(0.1 * i) + 0.01 * i;
+  pamg::spmv(a.view(), xs, b);
+  for (bool single : {true, false}) {
+    pamg::HierarchyParams hp;
+    hp.single_precision_cycle = single;
+    pamg::Hierarchy h(a.view(), hp);
+    ASSERT_GE(h.num_levels(), 2);
+    pamg::KCycle cycle(h, {});
+    for (bool fused : {false, true}) {
+      cycle.set_fused(fused);
+      std::vector<double> x(a.rows, 0.0);
+      pamg::SolveReport rep;
+      pamg::krylov_solve(a.view(), cycle, b, x, {}, rep);
+      EXPECT_TRUE(rep.converged) << (single ? "single" : "double") << (fused ? " fused" : "");
+      EXPECT_LE(rep.iterations, 10);
+    }
+  }
 }

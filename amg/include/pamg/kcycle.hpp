@@ -109,6 +109,8 @@ class KCycle final : public Preconditioner {
   std::vector<SmootherBlocks> blocks_;  // per level
   std::vector<RestrictedUpper> upper_;  // per level with a next one, when pre_smooth == 1
   std::vector<LevelCount> counts_;
+  bool constant_kernel_ = false;     // the coarsest matrix is symmetric with zero row sums
+  std::vector<double> coarse_rhs_;  // its right-hand side projected off the constants
 };
 
 }  // namespace pamg
