@@ -1,0 +1,220 @@
+// The fused kernels of the K-cycle (see cycle_kernels.hpp).
+#include "pamg/cycle_kernels.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <new>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
+#include "pamg/error.hpp"
+#include "parallel.hpp"
+
+namespace pamg {
+
+namespace detail {
+
+void* huge_page_alloc(std::size_t bytes) {
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  void* p = nullptr;
+  if (bytes >= 2 * kHuge) {
+    const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+    p = std::aligned_alloc(kHuge, rounded);
+#ifdef __linux__
+    if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure is harmless
+#endif
+  } else {
+    p = std::malloc(bytes > 0 ? bytes : 1);
+  }
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+
+void huge_page_free(void* p) noexcept { std::free(p); }
+
+}  // namespace detail
+
+double RestrictedUpper::bytes() const {
+  const double value_bytes = val32.empty() ? sizeof(double) : sizeof(float);
+  return static_cast<double>(nnz()) * (value_bytes + sizeof(index_t)) +
+         static_cast<double>(row_ptr.size()) * sizeof(offset_t);
+}
+
+RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
+                                 const SmootherBlocks& sb, std::span<const index_t> members_ptr,
+                                 std::span<const index_t> members) {
+  if (members_ptr.empty()) throw Error("restricted_upper: no aggregates");
+  if (!val32.empty() && static_cast<offset_t>(val32.size()) != a.nnz())
+    throw Error("restricted_upper: the float values do not match the matrix");
+  const index_t n = a.rows, br = sb.block_rows;
+  const index_t nc = static_cast<index_t>(members_ptr.size()) - 1;
+  // Position of each block in the forward sweep: the colours in turn, the blocks of a colour in
+  // the order of sb.blocks (the order of the sweep on one thread; blocks of one colour are not
+  // coupled, so any order among them gives the same sweep).
+  std::vector<index_t> rank(sb.blocks.size());
+  for (std::size_t q = 0; q < sb.blocks.size(); ++q) rank[sb.blocks[q]] = static_cast<index_t>(q);
+  const offset_t* rp = a.row_ptr.data();
+  const index_t* col = a.col.data();
+  // Relaxed after row i: later in i's block, or in a block later in the sweep. Most columns lie
+  // in the row's own block, tested first without a division.
+  auto later = [&](index_t i, index_t j) {
+    const index_t lo = i / br * br;
+    return j >= lo && j - lo < br ? j > i : rank[j / br] > rank[i / br];
+  };
+  // With float values the sweep divides by the double a_ii but the unfused residual reads the
+  // float one: r_i = (a_ii - a32_ii) x_i - (U x)_i. That diagonal term (a relative 6e-8) is kept
+  // as one more entry, so that the fused residual is the unfused one up to the order of the sums.
+  const bool single = !val32.empty();
+  auto diagonal_rounding = [&](index_t i, offset_t k) {
+    return single && col[k] == i ? a.val[k] - static_cast<double>(val32[k]) : 0.0;
+  };
+  const bool parallel = n > detail::kParallelRows;
+  // Each aggregate's row holds its rows' later entries one after the other, in member order:
+  // columns are not merged, so that the rows of A are read once in order (twice: count, copy)
+  // and each row's entries go to a place known in advance. Merging them per column saved 41 % of
+  // the entries on the seed's matrix, but needs a search per entry and built 1.4x slower.
+  detail::HugeVector<offset_t> start(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static) if (parallel)
+  for (index_t i = 0; i < n; ++i) {
+    offset_t count = 0;
+    for (offset_t k = rp[i]; k < rp[i + 1]; ++k)
+      count += later(i, col[k]) || diagonal_rounding(i, k) != 0 ? 1 : 0;
+    start[i] = count;
+  }
+  RestrictedUpper ru;
+  ru.rows = nc;
+  ru.cols = a.cols;
+  ru.row_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
+  std::vector<char> member(static_cast<std::size_t>(n), 0);
+  offset_t at = 0;
+  for (index_t c = 0; c < nc; ++c) {
+    for (index_t m = members_ptr[c]; m < members_ptr[c + 1]; ++m) {
+      const offset_t count = start[members[m]];
+      start[members[m]] = at;
+      member[members[m]] = 1;
+      at += count;
+    }
+    ru.row_ptr[c + 1] = at;
+  }
+  ru.col.resize(at);
+  (single ? ru.val32.resize(at) : ru.val.resize(at));
+  index_t* out_col = ru.col.data();
+  double* out_val = ru.val.data();
+  float* out_val32 = ru.val32.data();
+#pragma omp parallel for schedule(static) if (parallel)
+  for (index_t i = 0; i < n; ++i) {
+    if (!member[i]) continue;
+    offset_t e = start[i];
+    for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
+      if (const double d = diagonal_rounding(i, k); d != 0) {
+        out_col[e] = i;
+        out_val32[e++] = static_cast<float>(d);
+        continue;
+      }
+      if (!later(i, col[k])) continue;
+      out_col[e] = col[k];
+      if (single)
+        out_val32[e] = -val32[k];
+      else
+        out_val[e] = -a.val[k];
+      ++e;
+    }
+  }
+  return ru;
+}
+
+namespace {
+
+template <class V>
+void restrict_impl(const RestrictedUpper& ru, const V* val, const double* x, double* rc) {
+  const offset_t* rp = ru.row_ptr.data();
+  const index_t* col = ru.col.data();
+  const index_t nc = ru.rows;
+  // Parallel as the fine level's loops (the columns are fine rows): parallel.hpp.
+#pragma omp parallel for schedule(static) if (ru.cols > detail::kParallelRows)
+  for (index_t c = 0; c < nc; ++c) {
+    double s = 0.0;
+    for (offset_t k = rp[c]; k < rp[c + 1]; ++k) s += static_cast<double>(val[k]) * x[col[k]];
+    rc[c] = s;
+  }
+}
+
+template <class V>
+void spmv_dots_impl(const CsrView& a, const V* val, const double* x, double* y,
+                    const DotPair* pr, std::size_t np, double* out) {
+  const std::size_t n = static_cast<std::size_t>(a.rows);
+  const std::size_t chunks = (n + kDotChunk - 1) / kDotChunk;
+  thread_local std::vector<double> partial;
+  partial.assign(std::max<std::size_t>(chunks, 1) * np, 0.0);
+  double* part = partial.data();
+  const offset_t* rp = a.row_ptr.data();
+  const index_t* col = a.col.data();
+#pragma omp parallel for schedule(static) if (static_cast<std::ptrdiff_t>(n) > detail::kParallelEntries)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t b = c * kDotChunk, e = std::min(n, b + kDotChunk);
+    for (std::size_t i = b; i < e; ++i) {
+      double s = 0.0;
+      for (offset_t k = rp[i]; k < rp[i + 1]; ++k) s += static_cast<double>(val[k]) * x[col[k]];
+      y[i] = s;
+    }
+    for (std::size_t p = 0; p < np; ++p) {  // the chunk of y is still in cache
+      const double* u = pr[p].x.data();
+      const double* w = pr[p].y.data();
+      double s = 0.0;
+      for (std::size_t i = b; i < e; ++i) s += u[i] * w[i];
+      part[c * np + p] = s;
+    }
+  }
+  for (std::size_t p = 0; p < np; ++p) {
+    double s = 0.0;
+    for (std::size_t c = 0; c < chunks; ++c) s += part[c * np + p];
+    out[p] = s;
+  }
+}
+
+}  // namespace
+
+void restrict_after_forward_sweep(const RestrictedUpper& ru, std::span<const double> x,
+                                  std::span<double> rc) {
+  if (x.size() != static_cast<std::size_t>(ru.cols) ||
+      rc.size() != static_cast<std::size_t>(ru.rows))
+    throw Error("restrict_after_forward_sweep: vector sizes do not match");
+  if (ru.val32.empty())
+    restrict_impl(ru, ru.val.data(), x.data(), rc.data());
+  else
+    restrict_impl(ru, ru.val32.data(), x.data(), rc.data());
+}
+
+void prolongate_add(std::span<const index_t> aggregate, double c1, std::span<const double> v,
+                    double c2, std::span<const double> d, std::span<double> x) {
+  const index_t* agg = aggregate.data();
+  const double* vp = v.data();
+  const double* dp = d.data();
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(x.size());
+  if (!d.empty()) {
+#pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      if (agg[i] >= 0) x[i] += c1 * vp[agg[i]] + c2 * dp[agg[i]];
+  } else if (c1 == 1.0) {
+#pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      if (agg[i] >= 0) x[i] += vp[agg[i]];
+  } else {
+#pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      if (agg[i] >= 0) x[i] += c1 * vp[agg[i]];
+  }
+}
+
+void spmv_dots(const CsrView& a, std::span<const float> val32, std::span<const double> x,
+               std::span<double> y, std::initializer_list<DotPair> pairs, double* out) {
+  if (pairs.size() > 8) throw Error("spmv_dots: at most 8 pairs");
+  if (val32.empty())
+    spmv_dots_impl(a, a.val.data(), x.data(), y.data(), pairs.begin(), pairs.size(), out);
+  else
+    spmv_dots_impl(a, val32.data(), x.data(), y.data(), pairs.begin(), pairs.size(), out);
+}
+
+}  // namespace pamg
