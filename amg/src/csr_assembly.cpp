@@ -1,7 +1,5 @@
 #include "csr_assembly.hpp"
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <utility>
@@ -9,14 +7,6 @@
 #include "parallel.hpp"
 
 namespace pamg::detail {
-
-void advise_huge_pages(const void* data, std::size_t bytes) {
-  // Whole 2 MB pages inside the range only; the kernel ignores the advice where THP is off.
-  constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-}
 
 CsrAssembler::CsrAssembler(index_t rows, index_t cols, bool mirror, std::uint64_t expected_entries)
     : mirror_(mirror) {

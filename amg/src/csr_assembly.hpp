@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "large_arrays.hpp"  // advise_huge_pages: a 10^7-row CSR in 4 kB pages is a million faults
 #include "pamg/csr.hpp"
 
 namespace pamg::detail {
@@ -36,9 +37,6 @@ class CsrAssembler {
   index_t last_row_ = 0;
 };
 
-// Asks for transparent huge pages on the 2 MB pages inside [data, data + bytes): a 10^7-row
-// CSR filled in 4 kB pages costs a million page faults, expensive in a virtual machine.
-void advise_huge_pages(const void* data, std::size_t bytes);
 
 // In place: sorts every row by column (stable) and sums repeated columns in their order, then
 // closes the gaps those leave. Rows already strictly sorted, the common case, are only read.

@@ -5,10 +5,7 @@
 #include <cstdlib>
 #include <new>
 
-#ifdef __linux__
-#include <sys/mman.h>
-#endif
-
+#include "large_arrays.hpp"
 #include "pamg/error.hpp"
 #include "parallel.hpp"
 
@@ -22,9 +19,7 @@ void* huge_page_alloc(std::size_t bytes) {
   if (bytes >= 2 * kHuge) {
     const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
     p = std::aligned_alloc(kHuge, rounded);
-#ifdef __linux__
-    if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure is harmless
-#endif
+    if (p != nullptr) advise_huge_pages(p, rounded);
   } else {
     p = std::malloc(bytes > 0 ? bytes : 1);
   }
