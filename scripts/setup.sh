@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libsuitesparse-dev libhypre-dev libopenmpi-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev
-  python3-matplotlib python3-numpy
+  python3-matplotlib python3-numpy python3-scipy  # scipy: scripts/tank_compare_solvers.py
   # An optimised BLAS for CHOLMOD's supernodal factorisation (the coarsest AMG level and the
   # direct baseline; hypre links it too). The serial build: no threads of its own to compete
   # with OpenMP. Installing it makes it the system's libblas.so.3 over the reference BLAS.

@@ -139,16 +139,10 @@ void restrict_impl(const RestrictedUpper& ru, const V* val, const double* x, dou
 template <class V>
 void spmv_dots_impl(const CsrView& a, const V* val, const double* x, double* y,
                     const DotPair* pr, std::size_t np, double* out) {
-  const std::size_t n = static_cast<std::size_t>(a.rows);
-  const std::size_t chunks = (n + kDotChunk - 1) / kDotChunk;
-  thread_local std::vector<double> partial;
-  partial.assign(std::max<std::size_t>(chunks, 1) * np, 0.0);
-  double* part = partial.data();
   const offset_t* rp = a.row_ptr.data();
   const index_t* col = a.col.data();
-#pragma omp parallel for schedule(static) if (static_cast<std::ptrdiff_t>(n) > detail::kParallelEntries)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    const std::size_t b = c * kDotChunk, e = std::min(n, b + kDotChunk);
+  detail::chunked_sums(static_cast<std::size_t>(a.rows), kDotChunk, np, out,
+                       [&](std::size_t b, std::size_t e, double* part) {
     for (std::size_t i = b; i < e; ++i) {
       double s = 0.0;
       for (offset_t k = rp[i]; k < rp[i + 1]; ++k) s += static_cast<double>(val[k]) * x[col[k]];
@@ -159,14 +153,9 @@ void spmv_dots_impl(const CsrView& a, const V* val, const double* x, double* y,
       const double* w = pr[p].y.data();
       double s = 0.0;
       for (std::size_t i = b; i < e; ++i) s += u[i] * w[i];
-      part[c * np + p] = s;
+      part[p] = s;
     }
-  }
-  for (std::size_t p = 0; p < np; ++p) {
-    double s = 0.0;
-    for (std::size_t c = 0; c < chunks; ++c) s += part[c * np + p];
-    out[p] = s;
-  }
+  });
 }
 
 }  // namespace

@@ -21,27 +21,15 @@ void dots(std::initializer_list<DotPair> pairs, double* out) {
   if (np == 0) return;
   if (np > kMaxPairs) throw Error("dots: at most 8 pairs");
   const DotPair* pr = pairs.begin();
-  const std::size_t n = pr[0].x.size();
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  thread_local std::vector<double> partial;
-  partial.assign(std::max<std::size_t>(chunks, 1) * np, 0.0);
-  double* part = partial.data();
-#pragma omp parallel for schedule(static) if (static_cast<std::ptrdiff_t>(n) > detail::kParallelEntries)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
+  detail::chunked_sums(pr[0].x.size(), kChunk, np, out, [&](std::size_t b, std::size_t e, double* part) {
     for (std::size_t p = 0; p < np; ++p) {
       const double* x = pr[p].x.data();
       const double* y = pr[p].y.data();
       double s = 0.0;
       for (std::size_t i = b; i < e; ++i) s += x[i] * y[i];
-      part[c * np + p] = s;
+      part[p] = s;
     }
-  }
-  for (std::size_t p = 0; p < np; ++p) {
-    double s = 0.0;
-    for (std::size_t c = 0; c < chunks; ++c) s += part[c * np + p];
-    out[p] = s;
-  }
+  });
 }
 
 double dot(std::span<const double> x, std::span<const double> y) {
@@ -59,46 +47,30 @@ void axpy(double a, std::span<const double> x, std::span<double> y) {
 }
 
 double axpy_norm2(double a, std::span<const double> x, std::span<double> y) {
-  const std::size_t n = x.size();
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  thread_local std::vector<double> partial;
-  partial.assign(std::max<std::size_t>(chunks, 1), 0.0);
-  double* part = partial.data();
-#pragma omp parallel for schedule(static) if (static_cast<std::ptrdiff_t>(n) > detail::kParallelEntries)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
+  double out;
+  detail::chunked_sums(x.size(), kChunk, 1, &out, [&](std::size_t b, std::size_t e, double* part) {
     double s = 0.0;
     for (std::size_t i = b; i < e; ++i) {
       y[i] += a * x[i];
       s += y[i] * y[i];
     }
-    part[c] = s;
-  }
-  double s = 0.0;
-  for (std::size_t c = 0; c < chunks; ++c) s += part[c];
-  return s;
+    part[0] = s;
+  });
+  return out;
 }
 
 double xpay_norm2(std::span<const double> x, double a, std::span<const double> y,
                   std::span<double> z) {
-  const std::size_t n = z.size();
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  thread_local std::vector<double> partial;
-  partial.assign(std::max<std::size_t>(chunks, 1), 0.0);
-  double* part = partial.data();
-#pragma omp parallel for schedule(static) if (static_cast<std::ptrdiff_t>(n) > detail::kParallelEntries)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    const std::size_t b = c * kChunk, e = std::min(n, b + kChunk);
+  double out;
+  detail::chunked_sums(z.size(), kChunk, 1, &out, [&](std::size_t b, std::size_t e, double* part) {
     double s = 0.0;
     for (std::size_t i = b; i < e; ++i) {
       z[i] = x[i] + a * y[i];
       s += z[i] * z[i];
     }
-    part[c] = s;
-  }
-  double s = 0.0;
-  for (std::size_t c = 0; c < chunks; ++c) s += part[c];
-  return s;
+    part[0] = s;
+  });
+  return out;
 }
 
 void axpy2(double a, std::span<const double> x1, double b, std::span<const double> x2,
@@ -110,14 +82,7 @@ void axpy2(double a, std::span<const double> x1, double b, std::span<const doubl
 
 void axpy2_norms(double a, std::span<const double> x1, double b, std::span<const double> x2,
                  std::span<double> y, double* out) {
-  const std::size_t n = y.size();
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  thread_local std::vector<double> partial;
-  partial.assign(std::max<std::size_t>(chunks, 1) * 2, 0.0);
-  double* part = partial.data();
-#pragma omp parallel for schedule(static) if (static_cast<std::ptrdiff_t>(n) > detail::kParallelEntries)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    const std::size_t lo = c * kChunk, hi = std::min(n, lo + kChunk);
+  detail::chunked_sums(y.size(), kChunk, 2, out, [&](std::size_t lo, std::size_t hi, double* part) {
     double du = 0.0, yy = 0.0;
     for (std::size_t i = lo; i < hi; ++i) {
       const double d = a * x1[i] + b * x2[i];
@@ -125,14 +90,9 @@ void axpy2_norms(double a, std::span<const double> x1, double b, std::span<const
       du += d * d;
       yy += y[i] * y[i];
     }
-    part[2 * c] = du;
-    part[2 * c + 1] = yy;
-  }
-  out[0] = out[1] = 0.0;
-  for (std::size_t c = 0; c < chunks; ++c) {
-    out[0] += part[2 * c];
-    out[1] += part[2 * c + 1];
-  }
+    part[0] = du;
+    part[1] = yy;
+  });
 }
 
 void copy(std::span<const double> x, std::span<double> y) {

@@ -1,8 +1,20 @@
 #pragma once
 // Matrices shared by several test files.
+#include <random>
+#include <vector>
+
 #include "pamg/gallery.hpp"
 
 namespace pamg::testing {
+
+// Uniform entries in (-1, 1), reproducible from the seed.
+inline std::vector<double> random_vector(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> v(n);
+  for (auto& x : v) x = u(rng);
+  return v;
+}
 
 // The 5-point Laplacian with zero row sums (pure Neumann): singular, constants in its kernel.
 inline CsrMatrix neumann_laplacian(index_t nx) {

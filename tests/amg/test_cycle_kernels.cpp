@@ -23,13 +23,7 @@ namespace {
 using pamg::index_t;
 using pamg::offset_t;
 
-std::vector<double> random_vector(std::size_t n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<double> v(n);
-  for (auto& x : v) x = u(rng);
-  return v;
-}
+using pamg::testing::random_vector;
 
 // A random sparse matrix, sorted rows, a dominant positive diagonal; `symmetric_pattern` false
 // gives one-sided couplings too. Columns mostly near the row (as in a banded ordering), some far.

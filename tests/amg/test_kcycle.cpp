@@ -9,6 +9,7 @@
 #include "pamg/hierarchy.hpp"
 #include "pamg/kcycle.hpp"
 #include "pamg/vector_ops.hpp"
+#include "problems.hpp"
 
 namespace {
 
@@ -18,13 +19,7 @@ double energy_norm(const pamg::CsrView& a, const std::vector<double>& e) {
   return std::sqrt(pamg::dot(e, ae));
 }
 
-std::vector<double> random_vector(std::size_t n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<double> v(n);
-  for (auto& x : v) x = u(rng);
-  return v;
-}
+using pamg::testing::random_vector;
 
 }  // namespace
 
