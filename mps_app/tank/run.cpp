@@ -1,9 +1,10 @@
 #include "tank/run.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
