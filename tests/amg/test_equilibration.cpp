@@ -11,25 +11,14 @@
 #include "pamg/gallery.hpp"
 #include "pamg/params.hpp"
 #include "pamg/solver.hpp"
+#include "problems.hpp"
 
 namespace {
 
 using pamg::CsrMatrix;
 using pamg::Equilibration;
 
-double true_relative_residual(const CsrMatrix& a, const std::vector<double>& b,
-                              const std::vector<double>& x) {
-  long double rr = 0, bb = 0;
-  for (pamg::index_t i = 0; i < a.rows; ++i) {
-    long double ax = 0;
-    for (pamg::offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k)
-      ax += static_cast<long double>(a.val[k]) * x[a.col[k]];
-    const long double r = b[i] - ax;
-    rr += r * r;
-    bb += static_cast<long double>(b[i]) * b[i];
-  }
-  return static_cast<double>(std::sqrt(rr / bb));
-}
+using pamg::testing::true_relative_residual;
 
 std::vector<double> field(pamg::index_t n) {
   std::vector<double> x(n);

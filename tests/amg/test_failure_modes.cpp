@@ -33,20 +33,7 @@ using pamg::CsrMatrix;
 using pamg::SolveReport;
 using pamg::StopReason;
 
-double true_relative_residual(const CsrMatrix& a, const std::vector<double>& b,
-                              const std::vector<double>& x) {
-  // Scaled sums (long double): the 1e150-scaled rows must not overflow in the check itself.
-  long double rr = 0, bb = 0;
-  for (pamg::index_t i = 0; i < a.rows; ++i) {
-    long double ax = 0;
-    for (pamg::offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k)
-      ax += static_cast<long double>(a.val[k]) * x[a.col[k]];
-    const long double r = b[i] - ax;
-    rr += r * r;
-    bb += static_cast<long double>(b[i]) * b[i];
-  }
-  return bb > 0 ? static_cast<double>(std::sqrt(rr / bb)) : static_cast<double>(std::sqrt(rr));
-}
+using pamg::testing::true_relative_residual;
 
 // Solves with the defaults (PA-AMG K-cycle + BiCGSTAB, 1e-8) and checks that the report is the
 // truth. Returns the report.

@@ -10,6 +10,7 @@
 #include "dam_break/memory.hpp"
 #include "dam_break/run.hpp"
 #include "pamg/error.hpp"
+#include "memory_limit.hpp"
 
 namespace db = pamg::mps::dam_break;
 
@@ -44,17 +45,13 @@ TEST(Resources, DamBreakRefusesToStartBeyondTheMemoryLimit) {
   std::filesystem::remove_all(out);
   db::Scene s;
   s.fluid_particles = 200'000;
-  ::setenv("PAMG_MEMORY_LIMIT", "50000000", 1);  // 50 MB: a 2e5-particle run needs more
-  try {
-    (void)db::run(s, {out.string(), false, false});
-    ::unsetenv("PAMG_MEMORY_LIMIT");
-    FAIL() << "no error";
-  } catch (const pamg::Error& e) {
-    ::unsetenv("PAMG_MEMORY_LIMIT");
-    const std::string m = e.what();
-    EXPECT_NE(m.find("needs an estimated"), std::string::npos) << m;
-    EXPECT_NE(m.find("0.05 GB available"), std::string::npos) << m;
-    EXPECT_NE(m.find("particles"), std::string::npos) << m;
-  }
+  // 50 MB: a 2e5-particle run needs more
+  const auto refusal = pamg::testing::refusal_under_limit(
+      "50000000", [&] { (void)db::run(s, {out.string(), false, false}); });
+  if (!refusal) FAIL() << "no error";
+  const std::string& m = *refusal;
+  EXPECT_NE(m.find("needs an estimated"), std::string::npos) << m;
+  EXPECT_NE(m.find("0.05 GB available"), std::string::npos) << m;
+  EXPECT_NE(m.find("particles"), std::string::npos) << m;
   EXPECT_FALSE(std::filesystem::exists(out / "front.csv"));  // refused before anything ran
 }

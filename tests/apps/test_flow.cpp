@@ -70,15 +70,24 @@ TEST(ImplicitOperator, FoldsImagesAndRefusesBadInput) {
   EXPECT_THROW(pf::assemble_implicit(nbr, std::vector<double>{1.0}, 2, images, 0.5), pamg::Error);
 }
 
-// The diagonal guard on a hand-made row: particle 0 has a fluid neighbour (1) with coefficient
-// -1 and its own Neumann mirror (image 0, source 0) with +5. Folding the mirror back cancels
-// its +5, so the PPE diagonal is -1: refused naming the particle, or replaced by the MPS row.
-TEST(PpeGuard, NegativeFoldedDiagonalIsRefusedOrReplacedByTheMpsRow) {
+// The guard tests' rows: particle 0 sees particle 1 and its own mirror (column 2), particle 1
+// sees particle 0.
+namespace {
+pp::NeighborList guard_rows() {
   pp::NeighborList nbr;
   nbr.rows = 2;
   nbr.cols = 3;
   nbr.row_ptr = {0, 2, 3};
   nbr.col = {1, 2, 0};
+  return nbr;
+}
+}  // namespace
+
+// The diagonal guard on a hand-made row: particle 0 has a fluid neighbour (1) with coefficient
+// -1 and its own Neumann mirror (image 0, source 0) with +5. Folding the mirror back cancels
+// its +5, so the PPE diagonal is -1: refused naming the particle, or replaced by the MPS row.
+TEST(PpeGuard, NegativeFoldedDiagonalIsRefusedOrReplacedByTheMpsRow) {
+  const pp::NeighborList nbr = guard_rows();
   const std::vector<pf::Vec<2>> pts{{0.1, 0.1}, {0.6, 0.1}, {-0.1, 0.1}};
   const std::vector<pf::AffineImage> images{{0, 1.0}};
   const std::vector<std::uint8_t> fixed(2, 0);
@@ -107,11 +116,7 @@ TEST(PpeGuard, NegativeFoldedDiagonalIsRefusedOrReplacedByTheMpsRow) {
 // The viscous row 1 + dt nu (folded + 2 self) fails when the own mirror's coefficient is
 // negative even though the PPE's folded diagonal is positive: guarded as well.
 TEST(PpeGuard, NegativeOwnMirrorCoefficientIsGuardedForTheViscousRow) {
-  pp::NeighborList nbr;
-  nbr.rows = 2;
-  nbr.cols = 3;
-  nbr.row_ptr = {0, 2, 3};
-  nbr.col = {1, 2, 0};
+  const pp::NeighborList nbr = guard_rows();
   const std::vector<pf::Vec<2>> pts{{0.1, 0.1}, {0.6, 0.1}, {-0.1, 0.1}};
   const std::vector<pf::AffineImage> images{{0, 1.0}};
   double n0 = 0.0, lambda0 = 0.0;

@@ -10,6 +10,7 @@
 #include "pamg/error.hpp"
 #include "hybrid/particle_solver.hpp"
 #include "tank/run.hpp"
+#include "memory_limit.hpp"
 
 namespace flow = pamg::mps::flow;
 
@@ -45,17 +46,13 @@ TEST(FlowMemory, TankRefusesToStartBeyondTheMemoryLimit) {
   std::filesystem::remove_all(out);
   pamg::mps::tank::Scene s;
   s.particles = 200'000;
-  ::setenv("PAMG_MEMORY_LIMIT", "500000000", 1);  // 0.5 GB: 2x10^5 tank particles need ~2.8
-  try {
-    pamg::mps::tank::run(s, {out.string(), false, false});
-    ::unsetenv("PAMG_MEMORY_LIMIT");
-    FAIL() << "no error";
-  } catch (const pamg::Error& e) {
-    ::unsetenv("PAMG_MEMORY_LIMIT");
-    const std::string m = e.what();
-    EXPECT_NE(m.find("needs an estimated"), std::string::npos) << m;
-    EXPECT_NE(m.find("the tank with"), std::string::npos) << m;
-  }
+  // 0.5 GB: 2x10^5 tank particles need ~2.8
+  const auto refusal = pamg::testing::refusal_under_limit(
+      "500000000", [&] { pamg::mps::tank::run(s, {out.string(), false, false}); });
+  if (!refusal) FAIL() << "no error";
+  const std::string& m = *refusal;
+  EXPECT_NE(m.find("needs an estimated"), std::string::npos) << m;
+  EXPECT_NE(m.find("the tank with"), std::string::npos) << m;
   EXPECT_FALSE(std::filesystem::exists(out / "torque.csv"));  // refused before a step
 }
 
@@ -69,15 +66,9 @@ TEST(FlowMemory, HybridRefusesParticlesBeyondTheMemoryLimit) {
   const h::FlowField f = h::solve_flow(g, h::FlowParams{});
   h::HybridRunParams p;
   p.hybrid.particles_per_width = 2000;  // 1.6x10^7 particles: several GB
-  ::setenv("PAMG_MEMORY_LIMIT", "500000000", 1);
-  try {
-    (void)h::run_hybrid(f, p);
-    ::unsetenv("PAMG_MEMORY_LIMIT");
-    FAIL() << "no error";
-  } catch (const pamg::Error& e) {
-    ::unsetenv("PAMG_MEMORY_LIMIT");
-    const std::string m = e.what();
-    EXPECT_NE(m.find("needs an estimated"), std::string::npos) << m;
-    EXPECT_NE(m.find("the hybrid with"), std::string::npos) << m;
-  }
+  const auto refusal = pamg::testing::refusal_under_limit("500000000", [&] { (void)h::run_hybrid(f, p); });
+  if (!refusal) FAIL() << "no error";
+  const std::string& m = *refusal;
+  EXPECT_NE(m.find("needs an estimated"), std::string::npos) << m;
+  EXPECT_NE(m.find("the hybrid with"), std::string::npos) << m;
 }
