@@ -6,7 +6,6 @@
 #include <numbers>
 
 #include "pamg/error.hpp"
-#include "flow/wall_stress.hpp"
 
 namespace pamg::mps::tank {
 
@@ -14,15 +13,7 @@ namespace pamg::mps::tank {
 // too): this keeps the tank's names and its torque-only result.
 Torque wall_torque(const pp::Walls<3>& walls, std::span<const index_t> polygons, std::span<const pp::Vec<3>> x,
                    std::span<const pp::Vec<3>> u, std::span<const double> p, const TorqueOptions& o) {
-  flow::WallStressOptions<3> w;
-  w.radius = o.radius;
-  w.spacing = o.spacing;
-  w.density = o.density;
-  w.viscosity = o.viscosity;
-  w.centre = o.centre;
-  w.axis = o.axis;
-  w.wetted = o.wetted;
-  const auto s = flow::wall_stress<3>(walls, polygons, x, u, p, w);
+  const auto s = flow::wall_stress<3>(walls, polygons, x, u, p, o);
   Torque t;
   t.pressure = s.pressure_torque;
   t.viscous = s.viscous_torque;

@@ -21,22 +21,16 @@
 #include <span>
 #include <vector>
 
+#include "flow/wall_stress.hpp"
 #include "pamg/particles/walls.hpp"
 
 namespace pamg::mps::tank {
 
 namespace pp = pamg::particles;
 
-struct TorqueOptions {
-  double radius = 0.0;    // of the fits (about the operators' radius, 3 l0)
-  double spacing = 0.0;   // of the quadrature points (about l0)
-  double density = 1.0;   // rho
-  double viscosity = 0.0; // kinematic nu (mu = rho nu)
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // a point on the axis
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-  // Whether a point (just in front of a polygon) is in the liquid; default: everywhere.
-  std::function<bool(const Eigen::Vector3d&)> wetted;
-};
+// The fits' radius, the quadrature spacing, rho, nu, a point on the axis, the axis and the
+// wetted test: the wall stresses' options (3D).
+using TorqueOptions = flow::WallStressOptions<3>;
 
 // Torque of the liquid ON the polygons about the axis (its sign: positive turns them in the
 // positive sense about `axis`), split into its parts, with what the quadrature covered.
