@@ -1,6 +1,9 @@
 // The values-only passes of Hierarchy::remap (galerkin_values.hpp).
 #include "galerkin_values.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
 
 #include "parallel.hpp"
@@ -48,10 +51,64 @@ bool level_values(const CsrView& a, std::span<float> val32, std::span<double> in
   return fits;
 }
 
+namespace {
+
+// The smoother's blocks as the fused pass reads them: each block's place in the forward sweep
+// (restricted_upper()'s rank) and its colour. False when they are not blocks of `rows` rows
+// without lines (a line sweep has no restricted upper part).
+struct BlockOrder {
+  index_t br = 0;
+  std::vector<index_t> rank, color;
+};
+
+bool block_order(const SmootherBlocks& sb, index_t rows, BlockOrder& o) {
+  const index_t br = sb.block_rows;
+  if (br < 1 || sb.has_lines()) return false;
+  const index_t nb = (rows + br - 1) / br;
+  if (static_cast<index_t>(sb.blocks.size()) != nb || sb.color_ptr.size() < 2) return false;
+  o.br = br;
+  o.rank.assign(static_cast<std::size_t>(nb), 0);
+  o.color.assign(static_cast<std::size_t>(nb), 0);
+  for (index_t q = 0; q < nb; ++q) o.rank[sb.blocks[q]] = q;
+  for (std::size_t c = 0; c + 1 < sb.color_ptr.size(); ++c)
+    for (index_t q = sb.color_ptr[c]; q < sb.color_ptr[c + 1]; ++q)
+      o.color[sb.blocks[q]] = static_cast<index_t>(c);
+  return true;
+}
+
+// Row i couples no other block of its own colour.
+inline bool row_keeps_colours(const offset_t* rp, const index_t* col, index_t i,
+                              const BlockOrder& o) {
+  const index_t bi = i / o.br, lo = bi * o.br;
+  bool ok = true;
+  for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
+    const index_t j = col[k];
+    if (j < lo || j - lo >= o.br) ok &= o.color[j / o.br] != o.color[bi];
+  }
+  return ok;
+}
+
+// Where a thread writes its restricted upper entries: the first thread (the first aggregates
+// under a static schedule) into the result itself, the others into their own arrays, copied
+// after their place is known.
+struct UpperArrays {
+  HugeVector<index_t> col;
+  HugeVector<float> val32;
+  HugeVector<double> val;
+};
+
+UpperArrays& thread_upper() {
+  thread_local UpperArrays u;
+  return u;
+}
+
+}  // namespace
+
 ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
                            std::span<const index_t> members_ptr, std::span<const index_t> members,
                            bool try_pattern, CsrMatrix& coarse, std::span<float> val32,
-                           std::span<double> inv_diag) {
+                           std::span<double> inv_diag, const SmootherBlocks* blocks,
+                           RestrictedUpper* upper) {
   ValuesPass out;
   const index_t nc = static_cast<index_t>(members_ptr.size()) - 1;
   if (!try_pattern || coarse.rows != nc) {
@@ -68,41 +125,92 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
   const offset_t* crp = coarse.row_ptr.data();
   const index_t* ccol = coarse.col.data();
   double* cval = coarse.val.data();
-  bool fits = true, held = true, positive = true;
-  // The fine rows left out of every aggregate: their float copy and 1/a_ii only.
-#pragma omp parallel for schedule(static) reduction(&& : fits) if (a.rows > kParallelRows)
+  BlockOrder order;
+  const bool fuse = blocks != nullptr && upper != nullptr && block_order(*blocks, a.rows, order);
+  const bool single = v32 != nullptr;
+  if (fuse) {
+    // Cleared, not freed: the last step's capacity (with n/16 headroom) takes this step's.
+    const std::size_t keep = upper->col.size() + upper->col.size() / 16;
+    upper->col.clear();
+    upper->col.reserve(keep);
+    upper->val32.clear();
+    upper->val.clear();
+    (single ? upper->val32.reserve(keep) : upper->val.reserve(keep));
+    upper->rows = nc;
+    upper->cols = a.cols;
+    upper->row_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
+  }
+  const index_t br = order.br;
+  const index_t* rank = order.rank.data();
+  const index_t* color = order.color.data();
+  offset_t* urp = fuse ? upper->row_ptr.data() : nullptr;
+  bool fits = true, held = true, positive = true, colours = true;
+  // The fine rows left out of every aggregate: their float copy and 1/a_ii only (and the
+  // colouring's test: their entries couple blocks too).
+#pragma omp parallel for schedule(static) reduction(&& : fits, colours) if (a.rows > kParallelRows)
   for (index_t i = 0; i < a.rows; ++i)
-    if (agg[i] < 0) fits = fine_row(rp, col, val, i, v32, inv) && fits;
-#pragma omp parallel reduction(&& : fits, held, positive) if (nc > kParallelRows)
+    if (agg[i] < 0) {
+      fits = fine_row(rp, col, val, i, v32, inv) && fits;
+      if (fuse) colours = row_keeps_colours(rp, col, i, order) && colours;
+    }
+#pragma omp parallel reduction(&& : fits, held, positive, colours) if (nc > kParallelRows)
   {
     std::vector<offset_t>& where_vec = where_array(nc);
     offset_t* where = where_vec.data();
     std::vector<unsigned char> hit;
+    const bool first_thread = omp_get_thread_num() == 0;
+    UpperArrays& own = thread_upper();
+    if (fuse && !first_thread) own.col.clear(), own.val32.clear(), own.val.clear();
+    HugeVector<index_t>& ucol = fuse && first_thread ? upper->col : own.col;
+    HugeVector<float>& uval32 = fuse && first_thread ? upper->val32 : own.val32;
+    HugeVector<double>& uval = fuse && first_thread ? upper->val : own.val;
+    index_t first_row = -1;  // this thread's first aggregate
 #pragma omp for schedule(static)
     for (index_t ic = 0; ic < nc; ++ic) {
+      if (first_row < 0) first_row = ic;
       const offset_t cs = crp[ic], ce = crp[ic + 1];
       if (held) {
         hit.assign(static_cast<std::size_t>(ce - cs), 0);
         for (offset_t p = cs; p < ce; ++p) where[ccol[p]] = p;
       }
       offset_t touched = 0;
+      const std::size_t upper_start = ucol.size();
       for (index_t m = members_ptr[ic]; m < members_ptr[ic + 1]; ++m) {
         const index_t i = members[m];
-        if (!held) {  // this thread found the pattern broken: the float copies only
-          fits = fine_row(rp, col, val, i, v32, inv) && fits;
-          continue;
-        }
-        // fine_row's work and the sums in one loop over the row.
+        // fine_row's work, the sums and the restricted upper part in one loop over the row.
         inv[i] = 0.0;
         bool row_fits = true;
+        const index_t bi = fuse ? i / br : 0, lo = bi * br;
         for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
           const index_t j = col[k];
           const double v = val[k];
-          if (j == i) inv[i] = 1.0 / v;
           if (v32 != nullptr) {
             const double av = std::abs(v);
             row_fits &= av == 0.0 || (av >= 1e-30 && av <= 1e30);
             v32[k] = static_cast<float>(v);
+          }
+          if (j == i) {
+            inv[i] = 1.0 / v;
+            // restricted_upper()'s diagonal entry: the rounding of a_ii in single precision.
+            if (fuse && single) {
+              if (const double d = v - static_cast<double>(static_cast<float>(v)); d != 0) {
+                ucol.push_back(i);
+                uval32.push_back(static_cast<float>(d));
+              }
+            }
+          } else if (fuse) {  // relaxed after row i: later in its block, or a later block
+            bool later;
+            if (j >= lo && j - lo < br) {
+              later = j > i;
+            } else {
+              const index_t bj = j / br;
+              later = rank[bj] > rank[bi];
+              colours &= color[bj] != color[bi];
+            }
+            if (later) {
+              ucol.push_back(j);
+              (single ? uval32.push_back(-static_cast<float>(v)) : uval.push_back(-v));
+            }
           }
           const index_t jc = agg[j];
           if (jc < 0 || !held) continue;
@@ -121,6 +229,7 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
         }
         fits = fits && row_fits;
       }
+      if (fuse) urp[ic + 1] = static_cast<offset_t>(ucol.size() - upper_start);
       if (!held) continue;
       if (touched != ce - cs) {  // an entry without a term: galerkin() would not create it
         held = false;
@@ -131,10 +240,29 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
         if (ccol[p] == ic) diag = cval[p] > 0;
       positive = positive && diag;
     }
+    if (fuse) {
+#pragma omp single
+      {
+        for (index_t ic = 0; ic < nc; ++ic) urp[ic + 1] += urp[ic];
+        const auto total = static_cast<std::size_t>(urp[nc]);
+        upper->col.resize(total);
+        (single ? upper->val32.resize(total) : upper->val.resize(total));
+      }
+      if (!first_thread && first_row >= 0) {
+        const offset_t at = urp[first_row];
+        std::copy(own.col.begin(), own.col.end(), upper->col.begin() + at);
+        if (single)
+          std::copy(own.val32.begin(), own.val32.end(), upper->val32.begin() + at);
+        else
+          std::copy(own.val.begin(), own.val.end(), upper->val.begin() + at);
+      }
+    }
   }
   out.pattern_held = held;
   out.positive_diagonal = positive;
   out.fits_float = fits;
+  out.blocks_held = fuse && colours;
+  out.upper_built = out.blocks_held && fits;
   return out;
 }
 

@@ -8,6 +8,7 @@
 
 #include "pamg/aggregation.hpp"
 #include "pamg/csr.hpp"
+#include "pamg/cycle_kernels.hpp"
 
 namespace pamg::detail {
 
@@ -16,6 +17,11 @@ struct ValuesPass {
   bool pattern_held = true;       // coarse's pattern was P^T A P's: its values are new
   bool positive_diagonal = true;  // every coarse row's diagonal > 0 (when pattern_held)
   bool fits_float = true;         // every value of the fine level is 0 or a normal float
+  // With blocks and upper given: the blocks' colouring still separates every pair of blocks the
+  // fine level couples, and upper is restricted_upper(a, val32, blocks, members) (built when
+  // the colouring held and the values fit the precision of val32).
+  bool blocks_held = false;
+  bool upper_built = false;
 };
 
 // One pass over the fine level `a`, aggregate by aggregate (members_ptr/members: Level's, of
@@ -25,10 +31,15 @@ struct ValuesPass {
 // (no entry missing, none left without a contribution: galerkin()'s pattern exactly), each sum in
 // galerkin()'s order (fine row, then fine column), so the values are galerkin()'s bitwise. When
 // the pattern did not hold, coarse's values are garbage: the caller builds it with galerkin().
+// blocks, upper (both or neither; with try_pattern only): the smoother's blocks of the last
+// K-cycle and the storage of the restricted upper part (KCycleParts), which the same loop fills
+// in restricted_upper()'s order, so that it is restricted_upper()'s bitwise; the entries that
+// cross blocks are checked against the colouring on the way.
 ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
                            std::span<const index_t> members_ptr, std::span<const index_t> members,
                            bool try_pattern, CsrMatrix& coarse, std::span<float> val32,
-                           std::span<double> inv_diag);
+                           std::span<double> inv_diag, const SmootherBlocks* blocks = nullptr,
+                           RestrictedUpper* upper = nullptr);
 
 // The same for a level without a coarser one (the coarsest): 1/a_ii and the float copy; returns
 // whether every value fits a float.

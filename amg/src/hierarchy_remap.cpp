@@ -7,6 +7,7 @@
 #include "galerkin_values.hpp"
 #include "hierarchy_detail.hpp"
 #include "large_arrays.hpp"
+#include "pamg/cycle_kernels.hpp"
 #include "pamg/error.hpp"
 #include "pamg/hierarchy.hpp"
 
@@ -91,10 +92,19 @@ Aggregates carry(const CsrView& a, std::span<const index_t> old_row, const Aggre
   return out;
 }
 
+// What the values pass left of level k's cycle parts: its colouring where it still holds, else
+// none (coloured anew); its restricted upper part where built.
+void mark_parts(KCycleParts& parts, int k, const detail::ValuesPass& pass) {
+  const auto level = static_cast<std::size_t>(k);
+  if (parts.upper_built.size() <= level) parts.upper_built.resize(level + 1, 0);
+  parts.upper_built[level] = pass.upper_built;
+  if (level < parts.blocks.size() && !pass.blocks_held) parts.blocks[level].block_rows = 0;
+}
+
 }  // namespace
 
-bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row,
-                      bool keep_coarse_factor) {
+bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool keep_coarse_factor,
+                      KCycleParts* parts) {
   const index_t old_rows = levels_[0].a.rows;
   check_map(old_row, a.rows, old_rows);
   std::vector<SetupPhase> profile;
@@ -143,10 +153,14 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row,
       timer.done("remap", k);
     }
     values(l);
-    const detail::ValuesPass pass =
-        detail::galerkin_values(view, l.to_coarse.aggregate, l.members_ptr, l.members, same_rows,
-                                c.a, l.val32, l.inv_diag);
+    // The last cycle's blocks and restricted upper part of this level, when it had both.
+    const bool fuse = parts != nullptr && k < static_cast<int>(parts->blocks.size()) &&
+                      k < static_cast<int>(parts->upper.size());
+    const detail::ValuesPass pass = detail::galerkin_values(
+        view, l.to_coarse.aggregate, l.members_ptr, l.members, same_rows, c.a, l.val32,
+        l.inv_diag, fuse ? &parts->blocks[k] : nullptr, fuse ? &parts->upper[k] : nullptr);
     if (!pass.fits_float) l.val32.clear();
+    if (parts != nullptr) mark_parts(*parts, k, pass);
     if (pass.pattern_held) {
       if (!pass.positive_diagonal) return false;
     } else {
@@ -157,6 +171,7 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row,
     timer.done(pass.pattern_held ? "galerkin_values" : "galerkin", k);
   }
   Level& last = levels_.back();
+  if (parts != nullptr) mark_parts(*parts, num_levels() - 1, detail::ValuesPass{});
   values(last);
   if (!detail::level_values(last.a.view(), last.val32, last.inv_diag)) last.val32.clear();
   timer.done("finish", num_levels() - 1);

@@ -11,7 +11,9 @@
 
 namespace pamg {
 
-KCycle::KCycle(Hierarchy& h, const CycleParams& p) : h_(h), p_(p) {
+KCycle::KCycle(Hierarchy& h, const CycleParams& p) : KCycle(h, p, KCycleParts{}) {}
+
+KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h), p_(p) {
   if (p.pre_smooth < 0 || p.post_smooth < 0) throw Error("K-cycle: negative smoothing steps");
   if (p.pre_smooth + p.post_smooth == 0 && h.num_levels() > 1)
     throw Error("K-cycle: at least one smoothing step is needed");
@@ -42,7 +44,12 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p) : h_(h), p_(p) {
   }
   for (int k = 0; k < levels; ++k) {
     Work& w = work_[k];
-    blocks_.push_back(color_blocks(h.level(k).a.view(), p.smoother_block_rows));
+    // A colouring the remap kept (KCycleParts: it checked that it still separates the blocks).
+    const index_t rows = h.level(k).a.rows, br = p.smoother_block_rows;
+    const bool kept = k < static_cast<int>(parts.blocks.size()) &&
+                      parts.blocks[k].block_rows == br && !parts.blocks[k].has_lines() &&
+                      static_cast<index_t>(parts.blocks[k].blocks.size()) == (rows + br - 1) / br;
+    blocks_.push_back(kept ? std::move(parts.blocks[k]) : color_blocks(h.level(k).a.view(), br));
     if (p.line_smoother.value_or(false))
       find_lines(h.level(k).a.view(), blocks_.back(), 0.5, !h.level(k).val32.empty());
     if (k + 1 < levels) {
@@ -57,7 +64,11 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p) : h_(h), p_(p) {
       // A line sweep relaxes in another order: the unfused residual there.
       if (p.pre_smooth == 1 && !blocks_[k].has_lines()) {
         const Level& l = h.level(k);
-        upper_[k] = restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members);
+        // Built by the remap's values pass on these blocks (KCycleParts), or here.
+        if (kept && k < static_cast<int>(parts.upper_built.size()) && parts.upper_built[k])
+          upper_[k] = std::move(parts.upper[k]);
+        else
+          upper_[k] = restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members);
       }
     }
   }
@@ -117,6 +128,14 @@ KCycle::Correction KCycle::fixed_correction(int k, std::span<const double> rc) {
 }
 
 KCycle::~KCycle() = default;
+
+KCycleParts KCycle::release_parts() {
+  KCycleParts parts;
+  parts.blocks = std::move(blocks_);
+  parts.upper = std::move(upper_);
+  parts.upper_built.assign(parts.upper.size(), 0);
+  return parts;
+}
 
 void KCycle::reset_counts() { counts_.assign(counts_.size(), LevelCount{}); }
 

@@ -10,6 +10,7 @@
 #include "equilibration.hpp"
 #include "hierarchy_detail.hpp"
 #include "matrix_survey.hpp"
+#include "pamg/cycle_kernels.hpp"
 #include "pamg/direct.hpp"
 #include "pamg/error.hpp"
 #include "pamg/hierarchy.hpp"
@@ -297,7 +298,19 @@ bool Solver::remap(const CsrView& a, std::span<const index_t> old_row) {
     return false;
   }
   const auto start = std::chrono::steady_clock::now();
-  if (!s.hierarchy->remap(a, old_row, s.params.reuse.keep_coarse_factor)) {
+  // The last cycle's colouring and restricted upper parts: the remap's values pass builds the
+  // new parts in them (KCycleParts), the cycle then takes them as they are.
+  KCycleParts parts;
+  if (auto* cycle = dynamic_cast<KCycle*>(s.precond.get())) parts = cycle->release_parts();
+  s.precond.reset();
+  bool remapped = false;
+  try {
+    remapped = s.hierarchy->remap(a, old_row, s.params.reuse.keep_coarse_factor, &parts);
+  } catch (...) {  // a bad map or matrix: the hierarchy is as it was, and so is a new cycle
+    s.precond = std::make_unique<KCycle>(*s.hierarchy, s.resolve_cycle(*s.hierarchy));
+    throw;
+  }
+  if (!remapped) {
     // The carried aggregates do not fit this matrix: a new setup, timed as the whole cost.
     s.precond.reset();
     s.hierarchy.reset();
@@ -306,8 +319,17 @@ bool Solver::remap(const CsrView& a, std::span<const index_t> old_row) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return false;
   }
-  s.precond = std::make_unique<KCycle>(*s.hierarchy, s.resolve_cycle(*s.hierarchy));  // workspace per level size
+  const auto cycle_start = std::chrono::steady_clock::now();
+  const long long faults_start = detail::page_faults();
+  const double cpu_start = detail::process_cpu_seconds();
+  s.precond =
+      std::make_unique<KCycle>(*s.hierarchy, s.resolve_cycle(*s.hierarchy), std::move(parts));
   s.collect_info();
+  // The cycle's construction in the remap's profile too (as in a setup's).
+  s.info.setup_profile.push_back({"cycle", -1,
+                                  seconds(std::chrono::steady_clock::now() - cycle_start),
+                                  detail::page_faults() - faults_start,
+                                  detail::process_cpu_seconds() - cpu_start});
   s.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s.print_setup("remap");
   return true;

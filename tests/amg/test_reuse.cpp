@@ -15,6 +15,7 @@
 #include "pamg/aggregation.hpp"
 #include "pamg/backend.hpp"
 #include "pamg/csr.hpp"
+#include "pamg/cycle_kernels.hpp"
 #include "pamg/direct.hpp"
 #include "pamg/error.hpp"
 #include "pamg/gallery.hpp"
@@ -362,7 +363,8 @@ TEST(Reuse, KeptCoarseFactorisationStaysWhileTheCoarsestRowsDo) {
 }
 
 // Above the parallel threshold (a coarse level of more than 50 000 rows) the values pass runs
-// on several threads: at 1 and 2 threads the remapped levels are galerkin()'s bitwise.
+// on several threads: at 1 and 2 threads the remapped levels are galerkin()'s bitwise, and the
+// fine level's restricted upper part restricted_upper()'s.
 TEST(Reuse, ValuesPassIsTheSameAtOneAndTwoThreads) {
   const pamg::CsrMatrix a = pamg::gallery::perturbed_poisson2d(480, 480, 0.3, 11);
   pamg::CsrMatrix scaled = a;
@@ -375,9 +377,20 @@ TEST(Reuse, ValuesPassIsTheSameAtOneAndTwoThreads) {
     omp_set_num_threads(t);
     pamg::Hierarchy h(a.view(), pamg::HierarchyParams{});
     ASSERT_GT(h.level(1).a.rows, 50000);
-    ASSERT_TRUE(h.remap(scaled.view(), identity));
+    // With the K-cycle's parts: the fine level's restricted upper part is written by both
+    // threads, each its aggregates, and is restricted_upper()'s.
+    pamg::KCycle cycle(h, {});
+    pamg::KCycleParts parts = cycle.release_parts();
+    ASSERT_TRUE(h.remap(scaled.view(), identity, false, &parts));
     EXPECT_EQ(phases(h, "galerkin"), 0);
     expect_one_pass_galerkin(h);
+    ASSERT_TRUE(parts.upper_built[0]) << t << " threads";
+    const pamg::Level& l = h.level(0);
+    const pamg::RestrictedUpper fresh =
+        pamg::restricted_upper(l.a.view(), l.val32, parts.blocks[0], l.members_ptr, l.members);
+    EXPECT_EQ(parts.upper[0].row_ptr, fresh.row_ptr) << t << " threads";
+    EXPECT_EQ(parts.upper[0].col, fresh.col) << t << " threads";
+    EXPECT_EQ(parts.upper[0].val32, fresh.val32) << t << " threads";
     for (int k = 1; k < h.num_levels(); ++k) coarse[t - 1].push_back(h.level(k).a);
   }
   omp_set_num_threads(saved);
@@ -386,4 +399,112 @@ TEST(Reuse, ValuesPassIsTheSameAtOneAndTwoThreads) {
     EXPECT_EQ(coarse[0][k].col, coarse[1][k].col) << "level " << k + 1;
     EXPECT_EQ(coarse[0][k].val, coarse[1][k].val) << "level " << k + 1;
   }
+}
+
+namespace {
+
+// c's matrix with its pattern changed but not its rows: every 97th row coupled to the row two
+// after it (-0.5 both ways, the diagonals raised to match), every 89th row's coupling to the next
+// row taken away (both ways, the diagonals lowered to match).
+pamg::CsrMatrix changed_pattern(const pamg::CsrMatrix& a) {
+  const index_t n = a.rows;
+  std::vector<std::map<index_t, double>> rows(n);
+  for (index_t i = 0; i < n; ++i)
+    for (pamg::offset_t q = a.row_ptr[i]; q < a.row_ptr[i + 1]; ++q) rows[i][a.col[q]] = a.val[q];
+  auto couple = [&](index_t i, index_t j, double v) {
+    rows[i][j] += v, rows[j][i] += v, rows[i][i] -= v, rows[j][j] -= v;
+    if (rows[i][j] == 0.0) rows[i].erase(j), rows[j].erase(i);
+  };
+  for (index_t i = 0; i + 2 < n; i += 97)
+    if (!rows[i].count(i + 2)) couple(i, i + 2, -0.5);
+  for (index_t i = 5; i + 1 < n; i += 89)
+    if (rows[i].count(i + 1)) couple(i, i + 1, -rows[i][i + 1]);
+  pamg::CsrMatrix m;
+  m.rows = m.cols = n;
+  m.row_ptr.assign(1, 0);
+  for (const auto& r : rows) {
+    for (auto [j, v] : r) m.col.push_back(j), m.val.push_back(v);
+    m.row_ptr.push_back(static_cast<pamg::offset_t>(m.col.size()));
+  }
+  return m;
+}
+
+}  // namespace
+
+// The remap's values pass builds each level's restricted upper part for the next K-cycle
+// (KCycleParts) on the last cycle's colouring: on a fine pattern that changed it is the part
+// restricted_upper() builds from the remapped level, and where a new coupling joins two blocks
+// of one colour the colouring is given up and the cycle colours and builds anew.
+TEST(Reuse, FusedRestrictedUpperIsTheFreshOneOnAChangedPattern) {
+  const Column c = column(70, 70, 0.0);
+  pamg::CycleParams cp;
+  cp.smoother_block_rows = 256;  // 13 blocks: entries that cross blocks, two colours
+  pamg::Hierarchy h(c.a.view(), small_coarse());
+  ASSERT_GE(h.num_levels(), 3);
+  pamg::KCycle first(h, cp);
+  pamg::KCycleParts parts = first.release_parts();
+  std::vector<index_t> identity(c.a.rows);
+  std::iota(identity.begin(), identity.end(), 0);
+  const pamg::CsrMatrix m = changed_pattern(c.a);
+  ASSERT_NE(m.col, c.a.col);
+  ASSERT_TRUE(h.remap(m.view(), identity, false, &parts));
+  const pamg::SmootherBlocks fresh_blocks = pamg::color_blocks(h.level(0).a.view(), 256);
+  int built = 0;
+  for (int k = 0; k + 1 < h.num_levels(); ++k) {
+    const pamg::Level& l = h.level(k);
+    ASSERT_GT(parts.upper_built.size(), static_cast<std::size_t>(k));
+    if (!parts.upper_built[k]) continue;
+    ++built;
+    const pamg::RestrictedUpper fresh =
+        pamg::restricted_upper(l.a.view(), l.val32, parts.blocks[k], l.members_ptr, l.members);
+    const pamg::RestrictedUpper& fused = parts.upper[k];
+    EXPECT_EQ(fused.rows, fresh.rows) << "level " << k;
+    EXPECT_EQ(fused.cols, fresh.cols) << "level " << k;
+    EXPECT_EQ(fused.row_ptr, fresh.row_ptr) << "level " << k;
+    EXPECT_EQ(fused.col, fresh.col) << "level " << k;
+    EXPECT_EQ(fused.val32, fresh.val32) << "level " << k;
+    EXPECT_EQ(fused.val, fresh.val) << "level " << k;
+  }
+  ASSERT_TRUE(parts.upper_built[0]);  // the fine level's, whose pattern changed
+  EXPECT_GE(built, 2);
+  // Kept here, the colouring is the one a new cycle finds; so the cycle built on the parts is
+  // the fresh cycle, iteration for iteration.
+  EXPECT_EQ(parts.blocks[0].blocks, fresh_blocks.blocks);
+  EXPECT_EQ(parts.blocks[0].color_ptr, fresh_blocks.color_ptr);
+  const pamg::CsrView a = h.level(0).a.view();
+  auto iterations = [&](pamg::KCycle& cycle) {
+    std::vector<double> b(a.rows, 1.0), x(a.rows, 0.0);
+    pamg::SolveReport rep;
+    pamg::krylov_solve(a, cycle, b, x, {}, rep, 0);
+    EXPECT_TRUE(rep.converged);
+    return rep.iterations;
+  };
+  pamg::KCycle from_parts(h, cp, std::move(parts));
+  pamg::KCycle fresh_cycle(h, cp);
+  EXPECT_EQ(iterations(from_parts), iterations(fresh_cycle));
+
+  // A coupling from block 0 to block 2 (both colour 0 in the chain of blocks): the colouring no
+  // longer separates them, and the pass says so.
+  pamg::KCycleParts again = from_parts.release_parts();
+  ASSERT_EQ(again.blocks[0].color_ptr.size(), 3u);
+  pamg::CsrMatrix far = m;
+  {
+    std::vector<std::map<index_t, double>> rows(far.rows);
+    for (index_t i = 0; i < far.rows; ++i)
+      for (pamg::offset_t q = far.row_ptr[i]; q < far.row_ptr[i + 1]; ++q)
+        rows[i][far.col[q]] = far.val[q];
+    rows[0][600] = rows[600][0] = -0.25;
+    rows[0][0] += 0.25, rows[600][600] += 0.25;
+    far.col.clear(), far.val.clear(), far.row_ptr.assign(1, 0);
+    for (const auto& r : rows) {
+      for (auto [j, v] : r) far.col.push_back(j), far.val.push_back(v);
+      far.row_ptr.push_back(static_cast<pamg::offset_t>(far.col.size()));
+    }
+  }
+  ASSERT_TRUE(h.remap(far.view(), identity, false, &again));
+  EXPECT_FALSE(again.upper_built[0]);
+  EXPECT_EQ(again.blocks[0].block_rows, 0);  // to be coloured anew
+  pamg::KCycle recoloured(h, cp, std::move(again));
+  pamg::KCycle fresh_far(h, cp);
+  EXPECT_EQ(iterations(recoloured), iterations(fresh_far));
 }

@@ -39,6 +39,19 @@ struct RestrictedUpper {
 RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
                                  const SmootherBlocks& sb, std::span<const index_t> members_ptr,
                                  std::span<const index_t> members);
+// The parts of a K-cycle that follow the levels' patterns, handed from one cycle to the next
+// across a remap (KCycle::release_parts, Hierarchy::remap, KCycle's constructor): a time step
+// changes the fine pattern a little, so the colouring of the smoother's blocks mostly still
+// separates every coupled pair of blocks and is kept, and the restricted upper parts are written
+// in the remap's values pass (galerkin_values.cpp), which reads each aggregate's rows in the
+// order restricted_upper() does, instead of a count pass and a copy pass of their own; their
+// arrays keep their capacity (no new pages).
+struct KCycleParts {
+  std::vector<SmootherBlocks> blocks;  // per level; block_rows 0: to be coloured anew
+  std::vector<RestrictedUpper> upper;  // per level: storage, and the part where upper_built
+  std::vector<char> upper_built;       // upper[k] is restricted_upper() of level k as it is now
+};
+
 // rc = -(P^T U) x: the restricted b - A x after the forward sweep from zero that produced x.
 void restrict_after_forward_sweep(const RestrictedUpper& ru, std::span<const double> x,
                                   std::span<double> rc);

@@ -16,6 +16,8 @@
 
 namespace pamg {
 
+struct KCycleParts;  // cycle_kernels.hpp
+
 struct Level {
   CsrMatrix a;
   std::vector<double> inv_diag;      // 1 / a_ii, for the Gauss-Seidel sweeps
@@ -57,7 +59,12 @@ class Hierarchy {
   // keep_coarse_factor: when the coarsest level keeps its rows (the same count, none added or
   // removed, on a hierarchy of two levels or more), its old factorisation stays as the coarse
   // solve of the new values (ReuseParams::keep_coarse_factor).
-  bool remap(const CsrView& a, std::span<const index_t> old_row, bool keep_coarse_factor = false);
+  // parts (optional: pamg::Solver passes the last K-cycle's, KCycle::release_parts): the values
+  // pass of each level also builds the level's restricted upper part for the next cycle, on the
+  // last cycle's smoother colouring where that still separates every coupled pair of blocks
+  // (cycle_kernels.hpp, KCycleParts).
+  bool remap(const CsrView& a, std::span<const index_t> old_row, bool keep_coarse_factor = false,
+             KCycleParts* parts = nullptr);
 
   int num_levels() const { return static_cast<int>(levels_.size()); }
   const Level& level(int k) const { return levels_[k]; }

@@ -65,6 +65,7 @@ void gauss_seidel_backward(const CsrView& a, std::span<const float> val32,
                            std::span<double> x, const SmootherBlocks& blocks);
 
 struct RestrictedUpper;  // cycle_kernels.hpp
+struct KCycleParts;      // cycle_kernels.hpp
 
 class KCycle final : public Preconditioner {
  public:
@@ -72,6 +73,12 @@ class KCycle final : public Preconditioner {
   // operators from its levels (the restricted upper parts below), so a hierarchy whose values
   // change (refresh, remap) needs a new cycle, as pamg::Solver does.
   KCycle(Hierarchy& h, const CycleParams& p);
+  // The same with the parts a remap kept or built (cycle_kernels.hpp): a level whose blocks are
+  // kept is not coloured again, a level whose restricted upper part was built takes it as it is.
+  KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts);
+  // The colouring and the restricted upper parts' storage, for the next remap; the cycle is
+  // then unusable (Solver::remap replaces it).
+  KCycleParts release_parts();
   ~KCycle() override;
   void apply(std::span<const double> r, std::span<double> z) override;
   // Linear only with CycleParams::fixed_coefficients: otherwise the inner iterations' coefficients
