@@ -171,9 +171,8 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
       const offset_t cs = crp[ic], ce = crp[ic + 1];
       if (held) {
         hit.assign(static_cast<std::size_t>(ce - cs), 0);
-        for (offset_t p = cs; p < ce; ++p) where[ccol[p]] = p;
+        for (offset_t p = cs; p < ce; ++p) where[ccol[p]] = p, cval[p] = 0.0;
       }
-      offset_t touched = 0;
       const std::size_t upper_start = ucol.size();
       for (index_t m = members_ptr[ic]; m < members_ptr[ic + 1]; ++m) {
         const index_t i = members[m];
@@ -186,7 +185,7 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
           const double v = val[k];
           if (v32 != nullptr) {
             const double av = std::abs(v);
-            row_fits &= av == 0.0 || (av >= 1e-30 && av <= 1e30);
+            row_fits &= (av == 0.0) | ((av >= 1e-30) & (av <= 1e30));  // no branches
             v32[k] = static_cast<float>(v);
           }
           if (j == i) {
@@ -219,18 +218,18 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
             held = false;
             continue;
           }
-          if (hit[p - cs]) {
-            cval[p] += v;
-          } else {  // the first term, as galerkin() starts each sum
-            hit[p - cs] = 1;
-            ++touched;
-            cval[p] = v;
-          }
+          // Zeroed at the row's start: 0 + v is galerkin()'s first term v (its value; a -0.0
+          // becomes +0.0). No branch on the first term: which entry a term starts is not
+          // predictable, and the mispredictions were a large part of the pass.
+          cval[p] += v;
+          hit[p - cs] = 1;
         }
         fits = fits && row_fits;
       }
       if (fuse) urp[ic + 1] = static_cast<offset_t>(ucol.size() - upper_start);
       if (!held) continue;
+      offset_t touched = 0;
+      for (offset_t p = cs; p < ce; ++p) touched += hit[p - cs];
       if (touched != ce - cs) {  // an entry without a term: galerkin() would not create it
         held = false;
         continue;
