@@ -127,6 +127,19 @@ if(PAMG_BUILD_TESTS AND TARGET pamg_mps_cases)
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=2")
 endif()
 
+if(PAMG_BUILD_TESTS AND PAMG_WITH_HYPRE AND TARGET pamg_mps_cases AND TARGET pamg::particles)
+  # bench/issue12_goals.sh --quick: issue 12's four closing-note measurements (seed against
+  # BoomerAMG, suite, setup SpMV-equivalents, dam break with and without reuse) at tiny sizes and
+  # the summary CSV, so that the script and its summary cannot rot (about 15 s).
+  add_test(NAME bench.issue12_goals_smoke
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/issue12_goals.sh --quick
+            --out ${CMAKE_CURRENT_BINARY_DIR}/smoke/issue12_goals
+            --gen $<TARGET_FILE:pamg-gen> --solve $<TARGET_FILE:pamg-solve>
+            --bench $<TARGET_FILE:pamg-bench>)
+  set_tests_properties(bench.issue12_goals_smoke PROPERTIES LABELS bench TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "wrote .*issue12_goals.csv: [0-9]+ of [0-9]+ goal rows met")
+endif()
+
 if(PAMG_BUILD_TESTS)
   # The dam break with OpenFOAM's interFoam (bench/interfoam/, docs/dam-break.md): the coarsest
   # case (a/10) for about 40 steps, and the extraction of Z(T), H(tau) checked against the field
