@@ -121,9 +121,8 @@ bool find_lines(const CsrView& a, SmootherBlocks& sb, double min_fraction, bool 
   // Thomas factors of each unit's tridiagonal part; a unit is cut where a pivot is not safely
   // positive (not met on M-matrices, whose tridiagonal parts are M-matrices too).
   const std::size_t np = sl.order.size();
-  sl.diag.assign(np, 0.0);
+  std::vector<double> sup(np, 0.0);  // the entry to the next row, until upper is formed
   sl.sub.assign(np, 0.0);
-  sl.sup.assign(np, 0.0);
   sl.inv_denom.assign(np, 0.0);
   std::vector<index_t> cut_ptr{0};
   std::vector<index_t> cut_block(static_cast<std::size_t>(nb) + 1, 0);
@@ -134,11 +133,10 @@ bool find_lines(const CsrView& a, SmootherBlocks& sb, double min_fraction, bool 
       for (index_t p = ps; p < pe; ++p) {
         const index_t i = sl.order[p];
         const double d = entry(a, i, i, float_values);
-        sl.diag[p] = d;
         double denom = d;
         if (p > start) {
           sl.sub[p] = entry(a, i, sl.order[p - 1], float_values);
-          denom = d - sl.sub[p] * sl.sup[p - 1] * sl.inv_denom[p - 1];
+          denom = d - sl.sub[p] * sup[p - 1] * sl.inv_denom[p - 1];
           if (!(denom > 1e-8 * std::abs(d))) {  // cut: p starts a new unit
             cut_ptr.push_back(p);
             start = p;
@@ -149,14 +147,16 @@ bool find_lines(const CsrView& a, SmootherBlocks& sb, double min_fraction, bool 
         if (!(denom > 0) && !(denom < 0)) throw Error("line smoother: zero diagonal in row " +
                                                         std::to_string(i));
         sl.inv_denom[p] = 1.0 / denom;
-        sl.sup[p] = p + 1 < pe ? entry(a, i, sl.order[p + 1], float_values) : 0.0;
+        sup[p] = p + 1 < pe ? entry(a, i, sl.order[p + 1], float_values) : 0.0;
       }
       cut_ptr.push_back(pe);
     }
     cut_block[blk + 1] = static_cast<index_t>(cut_ptr.size()) - 1;
   }
   // The row before a cut is no longer coupled to the next one inside its unit.
-  for (std::size_t u = 1; u + 1 < cut_ptr.size(); ++u) sl.sup[cut_ptr[u] - 1] = 0.0;
+  for (std::size_t u = 1; u + 1 < cut_ptr.size(); ++u) sup[cut_ptr[u] - 1] = 0.0;
+  sl.upper.resize(np);
+  for (std::size_t p = 0; p < np; ++p) sl.upper[p] = sup[p] * sl.inv_denom[p];
   sl.unit_ptr = std::move(cut_ptr);
   sl.block_unit = std::move(cut_block);
   for (std::size_t u = 0; u + 1 < sl.unit_ptr.size(); ++u)
@@ -184,29 +184,29 @@ void sweep_lines(const CsrView& a, const V* val, std::span<const double> b, std:
   const index_t* order = sl.order.data();
   double* xp = x.data();
   double* d = sl.scratch.data();
-  // One unit: the right-hand side with every coupling outside the unit's tridiagonal part at
-  // the current x (the unit's own other entries, if any, at their old values), then the
-  // tridiagonal solve.
-  auto same = [](double v) { return static_cast<double>(static_cast<V>(v)); };
+  const double* sub = sl.sub.data();
+  const double* inv = sl.inv_denom.data();
+  const double* up = sl.upper.data();
+  // One unit, in correction form: the residual of each of its rows at the current x (the
+  // unit's own rows still at their old values: they are written only after the solve), then
+  // x += T^-1 r with T the unit's tridiagonal part. The same step as solving T x_new = b - (A -
+  // T) x, without adding the tridiagonal terms back: the row loop is the point sweep's.
   auto solve_unit = [&](index_t u) {
     const index_t ps = sl.unit_ptr[u], pe = sl.unit_ptr[u + 1];
     double last = 0;
     for (index_t p = ps; p < pe; ++p) {
       const index_t i = order[p];
-      // The whole row at the current x, then the unit's own tridiagonal terms added back (at
-      // the same values, so they cancel): a loop without tests, as in the point sweep. The
-      // rows of the unit are written only after its solve, so x there is still the old value.
       double s = b[i];
       for (offset_t k = rp[i]; k < rp[i + 1]; ++k) s -= static_cast<double>(val[k]) * xp[col[k]];
-      s += same(sl.diag[p]) * xp[i];
-      if (p > ps) s += same(sl.sub[p]) * xp[order[p - 1]];
-      if (p + 1 < pe) s += same(sl.sup[p]) * xp[order[p + 1]];
-      last = (s - sl.sub[p] * last) * sl.inv_denom[p];
+      last = (s - sub[p] * last) * inv[p];
       d[p] = last;
     }
-    xp[order[pe - 1]] = d[pe - 1];
-    for (index_t p = pe - 2; p >= ps; --p)
-      xp[order[p]] = d[p] - sl.sup[p] * sl.inv_denom[p] * xp[order[p + 1]];
+    double next = d[pe - 1];
+    xp[order[pe - 1]] += next;
+    for (index_t p = pe - 2; p >= ps; --p) {
+      next = d[p] - up[p] * next;
+      xp[order[p]] += next;
+    }
   };
   auto sweep_block = [&](index_t blk) {
     const index_t ub = sl.block_unit[blk], ue = sl.block_unit[blk + 1];

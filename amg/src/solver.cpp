@@ -46,13 +46,15 @@ struct Solver::Impl {
   // The caller's matrix.
   CsrView matrix() const { return eq.active() ? a.view() : inner(); }
 
-  // KrylovMethod::automatic: the flexible method around the K-cycle, FCG for a symmetric matrix
-  // and GCR otherwise: measured faster than BiCGSTAB on 11 of the 12 suite families at 10^5
-  // (CPU time; 2.2x on the random layout), 1 % slower on 2D Poisson (docs/solver.md, "Choice by
-  // size and kind"); BiCGSTAB for the one-level preconditioners.
+  // KrylovMethod::automatic around the K-cycle: FCG for a symmetric matrix, measured faster than
+  // BiCGSTAB on 9 of the 10 symmetric suite families at 10^5 (CPU time; 2.2x on the random
+  // layout), 1 % slower on 2D Poisson; for a non-symmetric matrix BiCGSTAB around the cycle with
+  // fixed coefficients (resolve_cycle): on convection-diffusion 20 iterations against GCR(10)'s
+  // 37, 0.87x the CPU time; on LSMPS 1.06x (docs/solver.md, "Choice by size and kind").
+  // BiCGSTAB for the one-level preconditioners.
   KrylovMethod automatic_method() const {
     if (!hierarchy) return KrylovMethod::bicgstab;
-    return hierarchy->symmetric() ? KrylovMethod::fcg : KrylovMethod::gcr;
+    return hierarchy->symmetric() ? KrylovMethod::fcg : KrylovMethod::bicgstab;
   }
 
   // The hierarchy's info and what the cycle built on it: the restricted upper parts (P^T U)
@@ -79,11 +81,14 @@ struct Solver::Impl {
 
   // CycleParams::line_smoother unset: on under the automatic method for a symmetric matrix
   // (docs/solver.md, "The line smoother": on eps = 1e-3 at 10^5 rows FCG 30 -> 15 iterations),
-  // where the flexible method absorbs the change of the smoother; off elsewhere.
+  // where the flexible method absorbs the change of the smoother; off elsewhere. Under the
+  // automatic method a non-symmetric matrix gets the fixed-coefficient cycle that its BiCGSTAB
+  // (automatic_method) needs: a linear preconditioner.
   CycleParams resolve_cycle(const Hierarchy& h) const {
     CycleParams c = params.cycle;
-    if (!c.line_smoother)
-      c.line_smoother = params.krylov.method == KrylovMethod::automatic && h.symmetric();
+    const bool automatic = params.krylov.method == KrylovMethod::automatic;
+    if (!c.line_smoother) c.line_smoother = automatic && h.symmetric();
+    if (automatic && !h.symmetric()) c.fixed_coefficients = true;
     return c;
   }
 
@@ -132,16 +137,7 @@ struct Solver::Impl {
     report.setup_seconds = setup_seconds;
     report.hierarchy = info;
     KrylovParams kp = params.krylov;
-    if (kp.method == KrylovMethod::automatic) {
-      kp.method = automatic_method();
-      // GCR's orthogonalisation against up to `restart` directions costs about 8 vector passes
-      // per direction and iteration; at the default 30 that was more than the K-cycle on the
-      // convection-diffusion family (35 iterations). Restarting every kAutoGcrRestart
-      // iterations (AGMG's default) took 37 iterations and 14 % less solve time (docs/solver.md,
-      // "Choice by size and kind"). A restart length the caller set is kept.
-      if (kp.method == KrylovMethod::gcr && kp.restart == KrylovParams{}.restart)
-        kp.restart = kAutoGcrRestart;
-    }
+    if (kp.method == KrylovMethod::automatic) kp.method = automatic_method();
     if (eq.active())
       detail::equilibrated_solve(matrix(), inner(), eq, *precond, b, x, kp, report, params.verbosity);
     else

@@ -2,6 +2,7 @@
 // "Choice by size and kind".
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <vector>
 
 #include "pamg/gallery.hpp"
@@ -40,9 +41,10 @@ TEST(Auto, SmallMatricesGoUnpreconditionedLargeOnesToPaAmg) {
   EXPECT_GT(pamg::kAutoPrecondRows, 900);
 }
 
-TEST(Auto, KrylovAutoIsFlexibleAroundTheKCycle) {
-  // Symmetric: FCG (and quality pairing); non-symmetric: GCR. Each must converge on the true residual, and its
-  // iteration count must be that of the method it stands for.
+TEST(Auto, KrylovAutoIsFcgOrFixedCoefficientBicgstabAroundTheKCycle) {
+  // Symmetric: FCG (and quality pairing); non-symmetric: BiCGSTAB around the fixed-coefficient
+  // cycle. Each must converge on the true residual, and its iterations and x must be those of
+  // the method it stands for.
   for (const bool symmetric : {true, false}) {
     const pamg::CsrMatrix a = symmetric ? pamg::gallery::poisson2d(80, 80)
                                         : pamg::gallery::convection_diffusion2d(80, 80, 100);
@@ -50,18 +52,18 @@ TEST(Auto, KrylovAutoIsFlexibleAroundTheKCycle) {
     p.hierarchy.coarse_size = 100;
     p.krylov.method = pamg::KrylovMethod::automatic;
     pamg::Solver automatic(a.view(), p);
-    p.krylov.method = symmetric ? pamg::KrylovMethod::fcg : pamg::KrylovMethod::gcr;
+    p.krylov.method = symmetric ? pamg::KrylovMethod::fcg : pamg::KrylovMethod::bicgstab;
     // ... and the aggregation its rule picks (the next test).
     p.hierarchy.aggregation.kind =
         symmetric ? pamg::AggregationKind::quality : pamg::AggregationKind::pairwise;
-    if (!symmetric) p.krylov.restart = pamg::kAutoGcrRestart;  // auto's GCR restart length
+    p.cycle.fixed_coefficients = !symmetric;
     pamg::Solver explicit_choice(a.view(), p);
     std::vector<double> b(a.rows, 1.0), x1(a.rows, 0.0), x2(a.rows, 0.0);
     const pamg::SolveReport r1 = automatic.solve(b, x1);
     const pamg::SolveReport r2 = explicit_choice.solve(b, x2);
     EXPECT_TRUE(r1.converged) << r1.summary();
     EXPECT_LE(true_residual(a, b, x1), 1e-8);
-    EXPECT_EQ(r1.iterations, r2.iterations) << (symmetric ? "fcg" : "gcr");
+    EXPECT_EQ(r1.iterations, r2.iterations) << (symmetric ? "fcg" : "bicgstab");
     EXPECT_EQ(x1, x2);
   }
 }
@@ -99,26 +101,32 @@ TEST(Auto, AggregationIsQualityForSymmetricMatricesUnderTheAutomaticMethod) {
   EXPECT_EQ(pamg::to_string(K::automatic), "auto");
 }
 
-// Auto's GCR restarts every kAutoGcrRestart iterations unless the caller set a restart length.
-TEST(Auto, GcrRestartIsAutosUnlessTheCallerSetOne) {
-  const pamg::CsrMatrix a = pamg::gallery::convection_diffusion2d(80, 80, 100);
-  auto iterations = [&](pamg::KrylovMethod m, int restart) {
+// Non-symmetric under the automatic method: BiCGSTAB around the fixed-coefficient cycle, which
+// takes fewer iterations than the GCR(10) it replaced (each costs two cycles against one, so
+// the time was measured: docs/solver.md, "Choice by size and kind").
+TEST(Auto, NonSymmetricTakesFixedCoefficientBicgstabWithFewerIterationsThanGcr) {
+  const pamg::CsrMatrix a = pamg::gallery::convection_diffusion2d(120, 120, 100);
+  auto iterations = [&](pamg::KrylovMethod m, bool fixed, int restart) {
     pamg::Params p;
     p.hierarchy.coarse_size = 100;
     p.krylov.method = m;
     p.krylov.restart = restart;
+    p.cycle.fixed_coefficients = fixed;
     pamg::Solver s(a.view(), p);
     std::vector<double> b(a.rows, 1.0), x(a.rows, 0.0);
     const pamg::SolveReport r = s.solve(b, x);
     EXPECT_TRUE(r.converged) << r.summary();
-    return r.residual_history;
+    EXPECT_LE(true_residual(a, b, x), 1e-8);
+    return r.iterations;
   };
   using M = pamg::KrylovMethod;
-  const int def = pamg::KrylovParams{}.restart;
-  ASSERT_GT(iterations(M::gcr, def).size(), static_cast<std::size_t>(pamg::kAutoGcrRestart + 1));
-  ASSERT_NE(iterations(M::gcr, def), iterations(M::gcr, pamg::kAutoGcrRestart));
-  EXPECT_EQ(iterations(M::automatic, def), iterations(M::gcr, pamg::kAutoGcrRestart));
-  EXPECT_EQ(iterations(M::automatic, 7), iterations(M::gcr, 7));
+  const int restart = pamg::KrylovParams{}.restart;
+  const int automatic = iterations(M::automatic, false, restart);
+  EXPECT_EQ(automatic, iterations(M::bicgstab, true, restart));
+  const int gcr = iterations(M::gcr, false, pamg::kAutoGcrRestart);
+  std::printf("convection-diffusion 120 x 120: auto %d, GCR(%d) %d\n", automatic,
+              pamg::kAutoGcrRestart, gcr);
+  EXPECT_LE(automatic * 3, gcr * 2);  // measured 15 against 25
 }
 
 // A small matrix that unpreconditioned BiCGSTAB cannot solve (coefficient jumps of 10^4 on

@@ -25,9 +25,10 @@ struct SmootherLines {
   std::vector<index_t> order;       // rows in sweep order: a permutation within each block
   std::vector<index_t> unit_ptr;    // unit u: order[unit_ptr[u] .. unit_ptr[u+1])
   std::vector<index_t> block_unit;  // units of block b: [block_unit[b], block_unit[b+1])
-  // Per position: the unit's tridiagonal entries (a_ii, to the previous and to the next row of
-  // the unit) and the pivots of its LU factorisation (Thomas algorithm).
-  std::vector<double> diag, sub, sup, inv_denom;
+  // Per position, the LU factors of the unit's tridiagonal part (Thomas algorithm): the entry
+  // to the previous row of the unit, the inverse pivot, and the entry to the next row over the
+  // pivot (the back substitution's multiplier).
+  std::vector<double> sub, inv_denom, upper;
   mutable std::vector<double> scratch;          // per position, the forward elimination
   bool empty() const { return order.empty(); }
 };
