@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "line_sweep.hpp"
 #include "pamg/cycle_kernels.hpp"
 #include "pamg/error.hpp"
 #include "pamg/vector_ops.hpp"
@@ -54,10 +55,14 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p) : h_(h), p_(p) {
                            static_cast<double>(std::max<offset_t>(h.level(k + 1).a.nnz(), 1));
       inner_iterations_[k] = k + 2 < levels && ratio >= p.kcycle_work_ratio;
       // The fused restricted residual follows one forward sweep from zero (cycle_kernels.hpp).
-      // A line sweep relaxes in another order: the unfused residual there.
+      // A line sweep solves the couplings along its lines too: its own restricted upper part.
       if (p.pre_smooth == 1 && !blocks_[k].has_lines()) {
         const Level& l = h.level(k);
         upper_[k] = restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members);
+      } else if (p.pre_smooth == 1) {  // lines: fused where they run in the rows' order
+        const Level& l = h.level(k);
+        upper_[k] =
+            detail::line_restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members);
       }
     }
   }

@@ -10,6 +10,7 @@
 
 #include "line_sweep.hpp"
 #include "pamg/error.hpp"
+#include "pamg/huge_vector.hpp"
 #include "pamg/kcycle.hpp"
 #include "parallel.hpp"
 
@@ -226,6 +227,49 @@ void sweep_lines(const CsrView& a, const V* val, std::span<const double> b, std:
 }
 
 }  // namespace
+
+RestrictedUpper line_restricted_upper(const CsrView& a, std::span<const float> val32,
+                                      const SmootherBlocks& sb,
+                                      std::span<const index_t> members_ptr,
+                                      std::span<const index_t> members) {
+  const SmootherLines& sl = sb.lines;
+  const index_t n = a.rows;
+  if (static_cast<index_t>(sl.order.size()) != n) return {};
+  for (index_t p = 0; p < n; ++p)
+    if (sl.order[p] != p) return {};
+  // With the sweep in row order, "later" is restricted_upper's: a later row of the block or a
+  // later block. The line's own next row is left out of a copy of A, and the diagonal is
+  // given the value the sweep read, so that restricted_upper adds no rounding entry for it.
+  // The copy's arrays are written before they are read: uninitialised (huge-page) buffers.
+  detail::HugeBuffer<char> has_next(static_cast<std::size_t>(n));
+  std::fill(has_next.begin(), has_next.end(), 0);
+  for (std::size_t u = 0; u + 1 < sl.unit_ptr.size(); ++u)
+    for (index_t p = sl.unit_ptr[u]; p + 1 < sl.unit_ptr[u + 1]; ++p) has_next[p] = 1;
+  const bool single = !val32.empty();
+  detail::HugeBuffer<offset_t> rp(static_cast<std::size_t>(n) + 1);
+  rp[0] = 0;
+  for (index_t i = 0; i < n; ++i)
+    rp[i + 1] = rp[i] + (a.row_ptr[i + 1] - a.row_ptr[i]) - (has_next[i] ? 1 : 0);
+  const auto nnz = static_cast<std::size_t>(rp[n]);
+  detail::HugeBuffer<index_t> col(nnz);
+  detail::HugeBuffer<double> val(nnz);
+  detail::HugeBuffer<float> v32(single ? nnz : 0);
+#pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
+  for (index_t i = 0; i < n; ++i) {
+    offset_t e = rp[i];
+    for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) {
+      const index_t j = a.col[k];
+      if (has_next[i] && j == i + 1) continue;
+      col[e] = j;
+      val[e] = single && j == i ? static_cast<double>(val32[k]) : a.val[k];
+      if (single) v32[e] = val32[k];
+      ++e;
+    }
+  }
+  const CsrView c{n, a.cols, rp.span(), col.span(), val.span()};
+  return restricted_upper(c, std::span<const float>(v32.data(), v32.size()), sb, members_ptr,
+                          members);
+}
 
 void line_sweep(const CsrView& a, const double* val, std::span<const double> b,
                 std::span<double> x, const SmootherBlocks& sb, bool forward) {

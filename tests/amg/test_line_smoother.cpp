@@ -3,9 +3,11 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 #include "pamg/gallery.hpp"
+#include "pamg/hierarchy.hpp"
 #include "pamg/kcycle.hpp"
 #include "pamg/solver.hpp"
 #include "pamg/vector_ops.hpp"
@@ -112,6 +114,39 @@ TEST(LineSmoother, CutsAnisotropicIterations) {
     }
     EXPECT_LE(iterations[1], iterations[0] * 6 / 10)
         << "point " << iterations[0] << ", lines " << iterations[1];
+  }
+}
+
+// A level swept by lines in the rows' order keeps the fused restricted residual (one matrix
+// pass less per visit): the cycle must be the unfused one up to the order of the sums, in
+// single and in double precision, and the fused part must be there (restricted_bytes).
+TEST(LineSmoother, FusedResidualAfterALineSweepIsTheUnfusedOne) {
+  const pamg::CsrMatrix a = pamg::gallery::poisson2d(90, 90, 1e-3);
+  std::vector<double> r(a.rows);
+  for (pamg::index_t i = 0; i < a.rows; ++i) r[i] = std::sin(0.37 * i) + 0.1 * (i % 7);
+  for (const bool single : {true, false}) {
+    pamg::HierarchyParams hp;
+    hp.coarse_size = 100;
+    hp.single_precision_cycle = single;
+    pamg::Hierarchy h(a.view(), hp);
+    ASSERT_GT(h.num_levels(), 2);
+    pamg::CycleParams cp;
+    cp.line_smoother = true;
+    std::vector<double> z[2];
+    for (int unfused = 0; unfused < 2; ++unfused) {
+      if (unfused == 1) setenv("PAMG_UNFUSED_CYCLE", "1", 1);
+      pamg::KCycle cycle(h, cp);
+      unsetenv("PAMG_UNFUSED_CYCLE");
+      if (unfused == 0) EXPECT_GT(cycle.restricted_bytes(0), 0.0) << "single " << single;
+      z[unfused].assign(a.rows, 0.0);
+      cycle.apply(r, z[unfused]);
+    }
+    double diff = 0, norm = 0;
+    for (pamg::index_t i = 0; i < a.rows; ++i) {
+      diff = std::max(diff, std::abs(z[0][i] - z[1][i]));
+      norm = std::max(norm, std::abs(z[1][i]));
+    }
+    EXPECT_LT(diff, 1e-9 * norm) << "single " << single;
   }
 }
 
