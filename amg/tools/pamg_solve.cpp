@@ -259,7 +259,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"single", "double"}));
   app.add_option("--cycle-coefficients", o.cycle_coefficients,
                  "PA-AMG: the K-cycle's inner coefficients per input (adaptive) or fixed once "
-                 "(a linear cycle: for BiCGSTAB on hard problems, docs/solver.md)")
+                 "(a linear cycle: for BiCGSTAB on hard problems; --solver auto takes fixed "
+                 "for a non-symmetric matrix, docs/solver.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"adaptive", "fixed"}));
   app.add_flag("--dry-run", o.dry_run,
