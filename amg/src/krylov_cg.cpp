@@ -1,0 +1,96 @@
+// CG and its flexible variant FCG(1) (krylov_methods.hpp).
+#include "krylov_methods.hpp"
+#include "pamg/cycle_kernels.hpp"
+#include "pamg/vector_ops.hpp"
+#include "parallel.hpp"
+
+namespace pamg::detail {
+namespace {
+
+using Span = std::span<double>;
+
+// A fused vector loop, bitwise the sequence it replaces (the sums are taken chunk by chunk in
+// the chunks of dots(), vector_ops.hpp), in one pass instead of three.
+// FCG's new direction p = z + beta p and its image q = az + beta q; out = {(p, q), (p, r)},
+// the next iteration's inner products.
+void fcg_directions(double beta, std::span<const double> z, std::span<const double> az,
+                    std::span<const double> r, std::span<double> p, std::span<double> q,
+                    double* out) {
+  detail::chunked_sums(p.size(), kDotChunk, 2, out, [&](std::size_t lo, std::size_t hi, double* part) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      p[i] = z[i] + beta * p[i];
+      q[i] = az[i] + beta * q[i];
+    }
+    double pq = 0.0, pr = 0.0;
+    for (std::size_t i = lo; i < hi; ++i) pq += p[i] * q[i];
+    for (std::size_t i = lo; i < hi; ++i) pr += p[i] * r[i];
+    part[0] = pq;
+    part[1] = pr;
+  });
+}
+
+}  // namespace
+
+// Preconditioned conjugate gradients: needs a symmetric positive definite A and a linear
+// symmetric preconditioner (use FCG with the K-cycle).
+void cg(const CsrView& a, Preconditioner& m, std::span<const double> b, std::span<double> x,
+        Monitor& mon, KrylovWorkspace& ws) {
+  const std::size_t n = b.size();
+  const Span r = ws.vector(kResidual, n), z = ws.vector(kMethod, n), p = ws.vector(kMethod + 1, n),
+             q = ws.vector(kMethod + 2, n);
+  residual(a, b, x, r);
+  if (mon.record(norm2(r))) return;
+  m.apply(r, z);
+  copy(z, p);
+  double rz = dot(r, z);
+  while (mon.tick()) {
+    spmv(a, p, q);
+    const double pq = dot(p, q);
+    if (!finite(pq)) { mon.stop(StopReason::not_finite); return; }
+    if (pq <= 0) { mon.stop(StopReason::breakdown); return; }
+    const double alpha = rz / pq;
+    double dx[2];
+    axpy2_norms(alpha, p, 0.0, p, x, dx);
+    axpy(-alpha, q, r);
+    if (mon.record(norm2(r)) || mon.moved(dx)) return;
+    m.apply(r, z);
+    const double rz_new = dot(r, z);
+    const double beta = rz_new / rz;
+    rz = rz_new;
+#pragma omp parallel for schedule(static) if (static_cast<std::ptrdiff_t>(n) > detail::kParallelEntries)
+    for (std::size_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
+  }
+  mon.stop(StopReason::max_iterations);
+}
+
+// Flexible CG truncated to one direction (Notay 2000, FCG(1)): the new direction is made
+// A-orthogonal to the previous one explicitly, which keeps it exact for a variable
+// preconditioner such as the K-cycle.
+void fcg(const CsrView& a, Preconditioner& m, std::span<const double> b, std::span<double> x,
+         Monitor& mon, KrylovWorkspace& ws) {
+  const std::size_t n = b.size();
+  const Span r = ws.vector(kResidual, n), z = ws.vector(kMethod, n), p = ws.vector(kMethod + 1, n),
+             q = ws.vector(kMethod + 2, n), az = ws.vector(kMethod + 3, n);
+  residual(a, b, x, r);
+  if (mon.record(norm2(r))) return;
+  m.apply(r, p);
+  spmv(a, p, q);
+  double d[2];  // (p, q), (p, r): summed in the update of the directions after the first
+  dots({{p, q}, {p, r}}, d);
+  while (mon.tick()) {
+    const double pq = d[0];
+    if (!finite(pq)) { mon.stop(StopReason::not_finite); return; }
+    if (pq <= 0) { mon.stop(StopReason::breakdown); return; }
+    const double alpha = d[1] / pq;
+    double dx[2];
+    axpy2_norms(alpha, p, 0.0, p, x, dx);
+    if (mon.record(std::sqrt(axpy_norm2(-alpha, q, r))) || mon.moved(dx)) return;
+    m.apply(r, z);
+    double zq;  // az = A z and (z, q) in one pass
+    spmv_dots(a, {}, z, az, {{z, q}}, &zq);
+    fcg_directions(-zq / pq, z, az, r, p, q, d);
+  }
+  mon.stop(StopReason::max_iterations);
+}
+
+}  // namespace pamg::detail
