@@ -8,6 +8,8 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build=${PAMG_SANITIZE_BUILD:-build-sanitize}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Sleeping, not spinning, OpenMP waits: -j 2 x 2 threads on two cores (scripts/test.sh).
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 
 if [[ ! -f $build/build.ninja ]]; then
   launcher=()

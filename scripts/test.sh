@@ -5,6 +5,12 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 # hypre runs on OpenMPI, which refuses root without these (containers often run as root).
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# Two test processes (-j 2) of two OpenMP threads each on two cores: with libgomp's default
+# (active) wait a thread at a barrier spins while the one it waits for is descheduled, and the
+# small per-step loops of the applications' tests then ran 10-100x their one-thread CPU time
+# (docs/reliability.md, "CI time"). Passive waiting sleeps instead; results are unchanged (the
+# thread count and the static schedules are the same).
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 
 if [[ ! -f build/build.ninja ]]; then
   scripts/build.sh

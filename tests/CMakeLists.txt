@@ -1,4 +1,10 @@
 include(GoogleTest)
+# Every test process sleeps, not spins, at an OpenMP barrier: ctest -j 2 runs two processes of
+# two threads each on two cores, and with libgomp's default (active) wait a thread spins while
+# the one it waits for is descheduled; the applications' small per-step loops then took 10-100x
+# their one-thread CPU time (docs/reliability.md, "CI time"). The thread count and the static
+# schedules stay as they were, and with them every result.
+set(PAMG_TEST_ENV OMP_WAIT_POLICY=passive)
 add_subdirectory(amg)
 add_subdirectory(c_api)
 add_subdirectory(tools)

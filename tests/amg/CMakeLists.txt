@@ -5,4 +5,4 @@ target_link_libraries(pamg_amg_tests PRIVATE pamg::amg GTest::gtest_main pamg_wa
 if(PAMG_WITH_HYPRE)
   target_compile_definitions(pamg_amg_tests PRIVATE PAMG_HAVE_HYPRE=1)
 endif()
-gtest_discover_tests(pamg_amg_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS amg)
+gtest_discover_tests(pamg_amg_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS amg ENVIRONMENT ${PAMG_TEST_ENV})

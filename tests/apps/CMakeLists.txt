@@ -23,8 +23,11 @@ foreach(_exe pamg_apps_tests pamg_apps_reliability_tests)
   target_compile_definitions(${_exe} PRIVATE PAMG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PAMG_MPS_EXE="$<TARGET_FILE:pamg-mps>")
   add_dependencies(${_exe} pamg-mps)  # the resume tests run the binary
-  gtest_discover_tests(${_exe} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_labels}")
+  gtest_discover_tests(${_exe} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_labels}"
+    ENVIRONMENT ${PAMG_TEST_ENV})
 endforeach()
+# The longest cases start first (COST; after the discovered tests, which it needs defined).
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/ctest_costs.cmake)
 
 set(_out ${CMAKE_CURRENT_BINARY_DIR}/verify_diffusion1d)
 add_test(NAME apps.verify_diffusion1d_cli
@@ -40,7 +43,7 @@ foreach(_m hybrid fvm fvm2 mc)
             -DSCENE=${PROJECT_SOURCE_DIR}/scenes/hybrid_smoke.toml
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_hybrid_cli.cmake)
   set_tests_properties(apps.hybrid_cli_${_m} PROPERTIES LABELS apps TIMEOUT 300
-    ENVIRONMENT "OMP_NUM_THREADS=2")
+    ENVIRONMENT "OMP_NUM_THREADS=2;${PAMG_TEST_ENV}")
 endforeach()
 add_test(NAME apps.hybrid_cli_bad_method COMMAND pamg-mps hybrid --method nope --out ${_hy_out}/bad)
 set_tests_properties(apps.hybrid_cli_bad_method PROPERTIES LABELS apps

@@ -5,4 +5,4 @@ set_target_properties(pamg_c_api_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIR
   C_EXTENSIONS OFF)
 target_link_libraries(pamg_c_api_test PRIVATE pamg::amg m pamg_warnings)
 add_test(NAME c_api.solve COMMAND pamg_c_api_test)
-set_tests_properties(c_api.solve PROPERTIES LABELS c_api TIMEOUT 120)
+set_tests_properties(c_api.solve PROPERTIES LABELS c_api TIMEOUT 120 ENVIRONMENT ${PAMG_TEST_ENV})

@@ -10,5 +10,8 @@ add_test(NAME install.consumer
     -DC_COMPILER=${CMAKE_C_COMPILER}
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
-# The install copies every built target, so it must not race a build; it takes a minute.
-set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600 RUN_SERIAL ON)
+# The install copies every built target, so it must not race a build (run the tests after the
+# build, as scripts/test.sh does). It does not need the machine to itself: the other tests only
+# read the build tree. Not RUN_SERIAL, which held it back to run alone after all others (11 s
+# of CI's test stage with one job idle); COST starts it first, beside the other job.
+set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600 COST 60)

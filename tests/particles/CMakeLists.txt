@@ -2,7 +2,7 @@
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(pamg_particles_tests ${_tests})
 target_link_libraries(pamg_particles_tests PRIVATE pamg::particles GTest::gtest_main pamg_warnings)
-gtest_discover_tests(pamg_particles_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS particles)
+gtest_discover_tests(pamg_particles_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS particles ENVIRONMENT ${PAMG_TEST_ENV})
 
 # The generator tool at small size (the 3D case: 400 -> 7^3 = 343 unknowns).
 if(TARGET pamg-gen)
