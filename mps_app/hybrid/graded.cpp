@@ -150,6 +150,59 @@ void graded_lattice(const ChannelGrid& g, const LaneSpacing& spacing, const Stre
   }
 }
 
+void lane_start(std::span<const Lane> lanes, std::span<const double> lane_u,
+                std::span<const double> x_first, double x_end, double dt_trace,
+                const std::function<void(std::span<const Vec2g>, std::span<Vec2g>)>& vel,
+                const std::function<void(Vec2g&, const Vec2g&)>& move, std::vector<Vec2g>& x,
+                std::vector<double>& l, std::vector<int>& lane_of) {
+  const std::size_t n = lanes.size();
+  if (lane_u.size() != n || x_first.size() != n)
+    throw Error("hybrid: lane_start needs a velocity and a first position per lane");
+  if (!(dt_trace > 0.0)) throw Error("hybrid: lane_start needs a positive trace step");
+  for (std::size_t m = 0; m < n; ++m)
+    if (!(lane_u[m] > 0.0))
+      throw Error("hybrid: lane_start: lane " + std::to_string(m) + " at y = " +
+                  std::to_string(lanes[m].y) + " has no inflow");
+  // All lanes' heads traced together (one velocity batch per step); a head leaves the batch at
+  // x_end, or after a bound of steps (a head caught where the flow stalls).
+  std::vector<std::size_t> active(n);
+  std::vector<Vec2g> head(n), trial(n), u1(n), u2(n);
+  std::vector<long long> k(n, 0);  // the next particle's index on each lane
+  for (std::size_t m = 0; m < n; ++m) {
+    active[m] = m;
+    head[m] = Vec2g(x_first[m], lanes[m].y);
+  }
+  const long long max_steps = 10000000LL / static_cast<long long>(std::max<std::size_t>(n, 1)) + 100000;
+  double t = 0.0;
+  for (long long s = 0; s < max_steps && !active.empty(); ++s) {
+    const std::size_t na = active.size();
+    std::vector<Vec2g> h(na), a(na), b(na);
+    for (std::size_t q = 0; q < na; ++q) h[q] = head[active[q]];
+    vel(h, a);
+    for (std::size_t q = 0; q < na; ++q) trial[q] = h[q] + dt_trace * a[q];
+    vel(std::span<const Vec2g>(trial.data(), na), b);
+    std::size_t keep = 0;
+    for (std::size_t q = 0; q < na; ++q) {
+      const std::size_t m = active[q];
+      Vec2g next = h[q];
+      move(next, 0.5 * dt_trace * (a[q] + b[q]));
+      const double tau = lanes[m].l / lane_u[m];
+      // Every emission time k tau in [t, t + dt_trace): between the two trace points.
+      for (double te = k[m] * tau; te < t + dt_trace; te = (++k[m]) * tau) {
+        const Vec2g p = h[q] + ((te - t) / dt_trace) * (next - h[q]);
+        if (p[0] >= x_end) break;
+        x.push_back(p);
+        l.push_back(lanes[m].l);
+        lane_of.push_back(static_cast<int>(m));
+      }
+      head[m] = next;
+      if (next[0] < x_end) active[keep++] = m;
+    }
+    active.resize(keep);
+    t += dt_trace;
+  }
+}
+
 namespace {
 // d's part along u plus `keep` of the part across it (zero along where u = 0).
 Vec2g project_one(const Vec2g& d, const Vec2g& u, double keep) {

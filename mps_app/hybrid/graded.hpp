@@ -6,6 +6,7 @@
 // around the middle and grows by a fixed ratio per lane to l_max towards the walls. Each
 // particle keeps the spacing of its lane: the flow is incompressible, so the area it stands for,
 // l^2, does not change along its path. Its LSMPS radius and shift are scaled by it.
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -58,6 +59,21 @@ class LaneSpacing {
 void graded_lattice(const ChannelGrid& g, const LaneSpacing& spacing, const StreamFunction& psi,
                     double l_max, double l_min, double x_end, std::vector<Vec2g>& x,
                     std::vector<double>& l);
+
+// The lane-keeping start: on each lane the particles that its seeding would have made, had it
+// run forever. Lane m emits a particle every l_m / u_m at (x_first_m, y_m) (the seeding's
+// phase), so the start is the lane's streamline traced forward from there with Heun steps of
+// dt_trace in `vel` (`move` applies a displacement, walls), a particle written (linearly
+// between two trace points) at every multiple of l_m / u_m, until the trace reaches x_end.
+// Unlike graded_lattice, whose lattices of other spacings overlap at the grading and cross the
+// lanes, every particle then sits on its own lane with the along-lane spacing the flow gives it,
+// which a shift along the flow keeps (docs/mixing.md, "Pe 1e6: a lane-keeping start").
+// Appends the points, their spacing l_m and their lane's index.
+void lane_start(std::span<const Lane> lanes, std::span<const double> lane_u,
+                std::span<const double> x_first, double x_end, double dt_trace,
+                const std::function<void(std::span<const Vec2g>, std::span<Vec2g>)>& vel,
+                const std::function<void(Vec2g&, const Vec2g&)>& move, std::vector<Vec2g>& x,
+                std::vector<double>& l, std::vector<int>& lane_of);
 
 // Each shift projected on the flow direction at its particle, d <- (d . u) u / |u|^2 (zero
 // where u = 0): the shift then moves a particle only along its lane (the steady streamline),

@@ -94,6 +94,23 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p, HybridC
     require_memory(bytes, "the hybrid with up to " + std::to_string(lattice) + " particles (" +
                               memory.detail + ")");
   }
+  auto move = [&](Vec2& q, const Vec2& d) {
+    const Vec2 start = q;
+    if (q[0] < 0.0 || q[0] >= L) {
+      q += d;
+      q[1] = std::clamp(q[1], 1e-9 * l0, w - 1e-9 * l0);
+      if (q[0] >= 0.0 && q[0] < L && !g.fluid_at(q[0], q[1])) q = start;
+      return;
+    }
+    double a = q[0], b = q[1];
+    reflect_move(g, a, b, d[0], d[1], false);
+    q = Vec2(a, b);
+    const bool ok = (q[0] < 0.0 || q[0] >= L) ? (q[1] > 0.0 && q[1] < w) : g.fluid_at(q[0], q[1]);
+    if (!ok) {
+      q = start;
+      ++res.wall_corrections;
+    }
+  };
   const bool fill = !(ck && ck->resuming());  // a resume reads its particles
   if (fill && !graded)
     for (int m = 0; m < nyl; ++m)
@@ -104,7 +121,20 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p, HybridC
         x.push_back(q);
         c.push_back(q[0] < 0.0 ? inlet_concentration(q[1], w) : unmixed_concentration(flow, q));
       }
-  if (fill && graded) {
+  if (fill && graded && hy.lane_start) {
+    // Every lane's particles as its seeding would have left them (graded.hpp): no lattice.
+    std::vector<double> lane_u, first;
+    for (const auto& ln : lanes) {
+      lane_u.push_back(inlet_velocity(flow.inlet, ln.y, w));
+      first.push_back(0.5 * ln.l - buffer);
+    }
+    std::vector<int> lane_of;
+    lane_start(lanes, lane_u, first, L + buffer, 0.25 * dt,
+               [&](std::span<const Vec2> q, std::span<Vec2> u) { vel(q, u); }, move, x, ls, lane_of);
+    for (int m : lane_of) c.push_back(inlet_concentration(lanes[m].y, w));
+    res.wall_corrections = 0;  // the trace's are not the run's
+  }
+  if (fill && graded && !hy.lane_start) {
     // The inlet buffer in lanes, the rest on lattices of the target spacing (from psi).
     for (const auto& ln : lanes)
       for (double xq = 0.5 * ln.l - buffer; xq < 0.0; xq += ln.l) {
@@ -159,23 +189,6 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p, HybridC
   const double window = (t_end - t_start) / hy.batches;
   long long particle_sum = 0;
   std::vector<Vec2> x_old, grad;
-  auto move = [&](Vec2& q, const Vec2& d) {
-    const Vec2 start = q;
-    if (q[0] < 0.0 || q[0] >= L) {
-      q += d;
-      q[1] = std::clamp(q[1], 1e-9 * l0, w - 1e-9 * l0);
-      if (q[0] >= 0.0 && q[0] < L && !g.fluid_at(q[0], q[1])) q = start;
-      return;
-    }
-    double a = q[0], b = q[1];
-    reflect_move(g, a, b, d[0], d[1], false);
-    q = Vec2(a, b);
-    const bool ok = (q[0] < 0.0 || q[0] >= L) ? (q[1] > 0.0 && q[1] < w) : g.fluid_at(q[0], q[1]);
-    if (!ok) {
-      q = start;
-      ++res.wall_corrections;
-    }
-  };
   // Checkpoints (hybrid/checkpoint.hpp): a resumed run restores these and continues.
   const HybridLoop loop{x, c, ls, newest, samples, slab, slab_grid, shift, particle_sum, res.wall_corrections, dstats, dt};
   auto& ph = res.phases;

@@ -128,6 +128,7 @@ Scene from_toml(TomlScene& t) {
   t.read("hybrid", "shift_along_flow", hy.shift_along_flow);
   t.read("hybrid", "shift_across", hy.shift_across);
   t.read("hybrid", "shift_across_far", hy.shift_across_far);
+  t.read("hybrid", "lane_start", hy.lane_start);
   t.read("hybrid", "courant", hy.courant);
   t.read("hybrid", "re", hy.re);
   t.read("hybrid", "shift_beta", hy.shift_beta);

@@ -33,6 +33,10 @@ struct HybridParams {
   // With shift_along_flow, >= 0: the share kept outside the mixing layer (c = 0, 1), blended to
   // shift_across inside it (c = 0.5) by the concentration (graded.hpp); < 0: off.
   double shift_across_far = -1.0;
+  // Graded: start with every lane's particles where its seeding would have left them (the lane's
+  // streamline traced from the inlet, graded.hpp lane_start) instead of lattices of the target
+  // spacing, which cross the lanes (docs/mixing.md, "Pe 1e6: a lane-keeping start").
+  bool lane_start = false;
   // dt = courant max(l0, h) / u_max, h the flow grid's cell: the step follows the coarser of the
   // two resolutions, since the velocity (Heun, a smooth steady field) varies on the grid's scale
   // and the explicit diffusion number D dt / l0^2 stays small at high Pe (docs/mixing.md, Cost).

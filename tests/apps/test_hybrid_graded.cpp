@@ -3,12 +3,15 @@
 // against the error function.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
 #include "hybrid/graded.hpp"
 #include "hybrid/particle_ops.hpp"
 #include "hybrid/particle_solver.hpp"
+#include "hybrid/random_walk.hpp"
 #include "pamg/error.hpp"
 #include "pamg/particles/neighbors.hpp"
 #include "pamg/particles/shifting.hpp"
@@ -285,4 +288,96 @@ TEST(HybridGraded, ShiftAlongTheFlowLeavesTheStraightChannelsLayer) {
   EXPECT_NEAR(along.measures.mixing_index, still.measures.mixing_index,
               0.005 * still.measures.mixing_index);  // measured +0.25 %
   EXPECT_LT(across.measures.mixing_index, 0.97 * still.measures.mixing_index);  // measured -8.5 %
+}
+
+TEST(HybridGraded, LaneStartKeepsEveryParticleOnItsLane) {
+  // The lane-keeping start in a serpentine (the flow's turns squeeze and bend the lanes): each
+  // particle sits on its lane's streamline (psi of the MAC flow, bilinear, within an eighth of
+  // the psi between two lanes away from the walls, where the graded lanes are, and within 0.6
+  // for the wall lanes at the turns' corners, the MLS velocity and the bilinear psi differing
+  // most there) and a lane's neighbours are one emission
+  // interval l / u_in apart in time (the along-lane spacing is |u| l / u_in). The lattice start
+  // of the same lanes does neither: in the grading half of its points (measured 54 %) lie between lanes
+  // (docs/mixing.md, "Pe 1e6: a lane-keeping start": the lattice start went unstable at Pe 1e6
+  // with the shift along the flow only).
+  h::ChannelParams cp;
+  cp.periods = 1;
+  cp.amplitude = 2.0;
+  cp.inlet_length = 1.0;
+  cp.outlet_length = 1.0;
+  const h::ChannelGrid g(cp, 8);
+  const auto flow = h::solve_flow(g, h::FlowParams{});
+  const h::StreamFunction psi(flow);
+  const h::MlsGridVelocity vel(flow);
+  const double lmax = 1.0 / 16, lmin = 1.0 / 48, w = 1.0, L = g.length();
+  const auto lanes = h::inlet_lanes(w, lmax, lmin, 0.05, 1.25);
+  std::vector<double> lane_u, first, lane_psi;
+  for (const auto& ln : lanes) {
+    lane_u.push_back(h::inlet_velocity(flow.inlet, ln.y, w));
+    first.push_back(0.5 * ln.l - 0.25);
+    lane_psi.push_back(psi(Vec2(0.0, ln.y)));
+  }
+  auto move = [&](Vec2& q, const Vec2& d) {
+    if (q[0] < 0.0 || q[0] >= L) { q += d; return; }
+    double a = q[0], b = q[1];
+    h::reflect_move(g, a, b, d[0], d[1], false);
+    q = Vec2(a, b);
+  };
+  const double dt = 0.25 * (1.0 / 8) / vel.max_speed();
+  std::vector<Vec2> x;
+  std::vector<double> l;
+  std::vector<int> lane_of;
+  h::lane_start(lanes, lane_u, first, L, dt,
+                [&](std::span<const Vec2> q, std::span<Vec2> u) { vel(q, u); }, move, x, l, lane_of);
+  ASSERT_EQ(x.size(), l.size());
+  ASSERT_EQ(x.size(), lane_of.size());
+  auto dpsi = [&](int m) {  // psi between lane m and its nearer neighbour
+    double d = 1e300;
+    if (m > 0) d = std::min(d, lane_psi[m] - lane_psi[m - 1]);
+    if (m + 1 < static_cast<int>(lanes.size())) d = std::min(d, lane_psi[m + 1] - lane_psi[m]);
+    return d;
+  };
+  double worst_psi = 0.0, worst_wall = 0.0, worst_time = 0.0;
+  std::size_t in_channel = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const int m = lane_of[i];
+    EXPECT_EQ(l[i], lanes[m].l);
+    if (x[i][0] < 0.0 || x[i][0] >= L) continue;
+    ++in_channel;
+    const double e = std::abs(psi(x[i]) - lane_psi[m]) / dpsi(m);
+    if (std::abs(lanes[m].y - 0.5) < 0.3) worst_psi = std::max(worst_psi, e);
+    worst_wall = std::max(worst_wall, e);
+    if (i > 0 && lane_of[i - 1] == m) {  // the lane's previous particle: one interval upstream
+      std::array<Vec2, 2> q{x[i - 1], x[i]}, u;
+      vel(q, u);
+      const double dt_pair = (x[i] - x[i - 1]).norm() / (0.5 * (u[0].norm() + u[1].norm()));
+      worst_time = std::max(worst_time, std::abs(dt_pair * lane_u[m] / lanes[m].l - 1.0));
+    }
+  }
+  EXPECT_GT(in_channel, 5000u);
+  EXPECT_LT(worst_psi, 0.12);   // measured 0.116 (the lanes within 0.3 of the middle)
+  EXPECT_LT(worst_wall, 0.6);   // measured 0.575: the wall lanes at the turns' corners
+  EXPECT_LT(worst_time, 0.05);
+  // The lattice start: the share of its channel points more than a quarter of the lane
+  // distance (in psi) from every lane.
+  const h::LaneSpacing spacing(lanes, psi);
+  std::vector<Vec2> xl;
+  std::vector<double> ll;
+  h::graded_lattice(g, spacing, psi, lmax, lmin, L, xl, ll);
+  std::size_t off = 0, graded = 0;
+  for (std::size_t i = 0; i < xl.size(); ++i) {
+    if (ll[i] < 1.01 * lmin || ll[i] > 0.99 * lmax) continue;  // the grading only
+    ++graded;
+    const double p = psi(xl[i]);
+    const auto k = std::min<std::size_t>(
+        std::lower_bound(lane_psi.begin(), lane_psi.end(), p) - lane_psi.begin(), lanes.size() - 1);
+    double best = 1e300;
+    for (std::size_t m = (k > 0 ? k - 1 : 0); m <= k; ++m)
+      best = std::min(best, std::abs(p - lane_psi[m]) / dpsi(static_cast<int>(m)));
+    off += best > 0.25 ? 1 : 0;
+  }
+  ASSERT_GT(graded, 100u);
+  std::printf("lane start: worst psi %.3f (wall lanes %.3f), time %.4f; lattice off-lane %zu of %zu\n",
+              worst_psi, worst_wall, worst_time, off, graded);
+  EXPECT_GT(static_cast<double>(off) / graded, 0.3) << off << " of " << graded;
 }
