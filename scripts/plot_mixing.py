@@ -37,7 +37,16 @@ def read(paths):
     return list(rows.values()), every
 
 
+# The runs of one scene across every Pe (session 10: scenes/hybrid_study_lane_start.toml, the
+# lane-keeping start; w/16 at 1e2, 1e3, lanes w/48, w/160, w/768 above) are drawn as one line.
+FINAL = "_s10_"
+
+
 def label(r):
+    if r["method"] == "hybrid" and FINAL in os.path.basename(r["run"]):
+        return "hybrid, lane start (s10): w/16 at 1e2-1e3, lanes w/48, w/160, w/768 at 1e4-1e6"
+    if r["method"] == "mc" and FINAL in os.path.basename(r["run"]):
+        return f"mc, 200 000 walkers, grid {r['grid_resolution']}"
     if r["method"] == "hybrid" and r["fine"]:
         return f"hybrid graded, w/{r['fine']} to w/{r['particles_per_width']} (grid {r['grid_resolution']})"
     if r["method"] == "hybrid":
@@ -45,6 +54,18 @@ def label(r):
     if r["method"] == "mc":
         return f"mc, grid {r['grid_resolution']}"
     return f"{r['method']}, grid {r['grid_resolution']}/w"
+
+
+def short(r):
+    """A point's name on the cost chart (the long labels overlap there)."""
+    s10 = " s10" if FINAL in os.path.basename(r["run"]) else ""
+    if r["method"] == "hybrid" and r["fine"]:
+        return f"hybrid{s10} w/{r['fine']} lanes"
+    if r["method"] == "hybrid":
+        return f"hybrid{s10} w/{r['particles_per_width']}"
+    if r["method"] == "mc":
+        return f"mc{s10} grid {r['grid_resolution']}"
+    return f"{r['method']} grid {r['grid_resolution']}"
 
 
 # Every method is compared on one flow: the grid of 16 cells per width (MC on the 32-cell
@@ -69,32 +90,34 @@ def main():
         groups.setdefault(label(r), []).append(r)
     style = {"mc": "k", "hybrid": "tab:red", "fvm": "tab:blue", "fvm2": "tab:green"}
 
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = plt.subplots(figsize=(10.5, 4.8))
     for name, g in sorted(groups.items()):
         g.sort(key=lambda r: r["pe"])
         m = g[0]["method"]
         finest = max(int(x["grid_resolution"]) for x in rows)
         ls = "-" if int(g[0]["grid_resolution"]) == finest else "--"
-        if m == "hybrid" and g[0]["fine"]:
+        final = FINAL in os.path.basename(g[0]["run"])
+        if final or (m == "hybrid" and g[0]["fine"]):
             ls = "-"
         elif m == "hybrid":
             ls = {"16": ":", "24": "--", "32": "-.", "48": (0, (5, 1)),
                   "64": (0, (3, 1, 1, 1, 1, 1))}.get(g[0]["particles_per_width"], "-")
         ax.errorbar([r["pe"] for r in g], [r["mixing_index"] for r in g],
                     yerr=[r["mixing_index_error"] for r in g], marker="o", ms=4, capsize=3,
-                    color=style.get(m, "gray"), ls=ls, label=name)
+                    color="tab:purple" if final and m == "hybrid" else style.get(m, "gray"),
+                    lw=2.5 if final else 1.5, ls=ls, label=name)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("Péclet number U w / D")
     ax.set_ylabel("mixing index M at the outlet")
     ax.set_title("Serpentine channel, Re = 1")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     fig.savefig(os.path.join(out, "mixing_pe.png"), dpi=130)
 
     ref = reference(rows)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
     for ax, pe in zip(axes, (1e4, 1e6)):
         if pe not in ref:
             continue
@@ -108,7 +131,7 @@ def main():
                     dev = max(r["mixing_index_error"] / mref, 1e-4)  # the reference: its standard error
                 ax.plot(r["secs"], max(dev, 1e-4), "s" if r["fine"] else "o",
                         color=style.get(r["method"], "gray"))
-                ax.annotate(name + (" (wall s)" if r["clock"] == "wall" else ""),
+                ax.annotate(short(r) + (" (wall s)" if r["clock"] == "wall" else ""),
                             (r["secs"], max(dev, 1e-4)), fontsize=6)
         ax.axhline(0.05, color="gray", ls=":", lw=1)
         ax.set_xscale("log")
