@@ -35,7 +35,9 @@ struct HybridParams {
   double shift_across_far = -1.0;
   // Graded: start with every lane's particles where its seeding would have left them (the lane's
   // streamline traced from the inlet, graded.hpp lane_start) instead of lattices of the target
-  // spacing, which cross the lanes (docs/mixing.md, "Pe 1e6: a lane-keeping start").
+  // spacing, which cross the lanes (docs/mixing.md, "Pe 1e6: a lane-keeping start"). The
+  // uniform hybrid (no fine_particles_per_width) keeps its lattice start: one scene then serves
+  // every Pe (scenes/hybrid_study_lane_start.toml).
   bool lane_start = false;
   // dt = courant max(l0, h) / u_max, h the flow grid's cell: the step follows the coarser of the
   // two resolutions, since the velocity (Heun, a smooth steady field) varies on the grid's scale
