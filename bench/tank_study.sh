@@ -37,7 +37,12 @@ nice -n 10 /usr/bin/python3 scripts/tank_study_solvers.py "$d/systems" --steps 2
   --csv "$RES/solvers/p${DUMP}_step2.csv" | tee "$RES/solvers/p${DUMP}_step2.md"
 nice -n 10 /usr/bin/python3 scripts/tank_study_solvers.py "$d/systems" --steps 4 --repeat 1 --threads 1 --max-iter 300 \
   --csv "$RES/solvers/p${DUMP}_step4.csv" | tee "$RES/solvers/p${DUMP}_step4.md"
-nice -n 10 /usr/bin/python3 scripts/tank_study_components.py "$d"/systems/step_*_pressure.mtx | tee "$RES/solvers/p${DUMP}_components.txt"
+# PA-AMG with the linear (fixed-coefficient) K-cycle on both PPEs (the solver's own residual report).
+for k in 2 4; do
+  nice -n 10 build/amg/tools/pamg-solve "$d/systems/step_${k}_pressure.mtx" --rhs "$d/systems/step_${k}_pressure_rhs.mtx" \
+    --solver bicgstab --precond pa-amg --cycle-coefficients fixed --max-iter 300 --threads 1 --json \
+    | tail -n 1 > "$RES/solvers/p${DUMP}_step${k}_pressure_fixed.json"
+done
 rm -rf "$d/systems"
 
 # The small per-size files of the runs (no liquid_final.csv, no checkpoint).

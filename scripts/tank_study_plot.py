@@ -28,6 +28,10 @@ def main():
     a.loglog(n, cpu, "o-", label="CPU s per step (2 threads)")
     a.loglog(n, wall, "s--", label="wall s per step (shared machine)")
     a.loglog([n[0], n[-1]], [cpu[0], cpu[0] * n[-1] / n[0]], "k:", label="linear scaling from the smallest")
+    for x, y, r in zip(n, cpu, rows):  # a run that stopped on an error: its steps before it
+        if r.get("status", "completed") != "completed":
+            a.annotate(f"{r['steps']} steps, then\n{r['status'][:40]}...", (x, y), fontsize=6,
+                       xytext=(-150, -30), textcoords="offset points", arrowprops={"arrowstyle": "->"})
     a.set_xlabel("liquid particles")
     a.set_ylabel("seconds per step")
     a.set_title("moving run, time per step")
