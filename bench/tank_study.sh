@@ -10,20 +10,21 @@
 #      differs (the run sets the matrix up once);
 #   3. the table (CSV) and the chart.
 # The matrices (~2.2 GB a step at 2×10⁵ without y and z) stay in SCRATCH and are deleted at the end.
-# usage: bench/tank_study.sh [RESULTS_DIR] [SCRATCH] [STEPS] [SIZES] [DUMP_SIZE]
+# usage: bench/tank_study.sh [RESULTS_DIR] [SCRATCH] [STEPS] [SIZES] [DUMP_SIZE] [CHART.png]
 set -eu
 RES=${1:-bench/results/tank/study}
 SCRATCH=${2:-/tmp/tank_study}
 STEPS=${3:-6}
 SIZES=${4:-8500,30000,80000,200000}
 DUMP=${5:-200000}
+CHART=${6:-docs/tank_study.png}
 BIN=build/mps_app/pamg-mps
 mkdir -p "$RES/solvers" "$SCRATCH"
 
 /usr/bin/python3 scripts/tank_study_run.py "$SCRATCH/runs" --steps "$STEPS" --sizes "$SIZES" --threads 2 --bin "$BIN"
 
 spr=$(/usr/bin/python3 -c "import sys; sys.path.insert(0, 'scripts'); import tank_study_run as t; print(t.steps_per_revolution($DUMP))")
-rev=$(/usr/bin/python3 -c "print(4.0 / $spr)")
+rev=$(/usr/bin/python3 -c "print(3.5 / $spr)")  # ceil(rev * spr) = 4 steps
 d="$SCRATCH/dump/p$DUMP"
 OMP_NUM_THREADS=2 OMP_PROC_BIND=true OMP_PLACES=cores nice -n 10 "$BIN" tank --particles "$DUMP" --revolutions "$rev" \
   --dump-systems 2 4 --out "$d" --threads 2 --no-plot -q || echo "the dump run stopped: $?"
@@ -53,5 +54,5 @@ for d in "$SCRATCH"/runs/p*; do
   done
 done
 /usr/bin/python3 scripts/tank_study_table.py "$RES/runs" --solvers "$RES/solvers" --csv "$RES/study.csv" | tee "$RES/study.md"
-/usr/bin/python3 scripts/tank_study_plot.py "$RES/study.csv" docs/tank_study.png
+/usr/bin/python3 scripts/tank_study_plot.py "$RES/study.csv" "$CHART"
 rm -rf "$SCRATCH"
