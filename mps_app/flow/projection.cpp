@@ -37,6 +37,7 @@ FlowSolver<D>::FlowSolver(const pp::Walls<D>& walls, const FlowParams<D>& params
   lattice_moments<D>(params.spacing, params.radius * params.spacing, n0_, lambda0_);
   Params sp;
   sp.krylov.tolerance = params.tolerance;
+  sp.cycle.fixed_coefficients = params.fixed_cycle_coefficients;
   viscous_solver_ = make_backend(params.backend, sp);
   ppe_solver_ = make_backend(params.backend, sp);
 }

@@ -83,6 +83,11 @@ struct FlowParams {
                                  // does not apply to it
   std::string backend = "pa-amg";
   double tolerance = 1e-8;
+  bool fixed_cycle_coefficients = false;  // PA-AMG backends: the K-cycle's inner coefficients fixed
+                                 // once per setup (pamg::CycleParams::fixed_coefficients), a linear
+                                 // preconditioner for the BiCGSTAB of both solves; the adaptive
+                                 // cycle (false) took 500 iterations on the tank's 2e5 PPE where the
+                                 // fixed one took 15 (docs/tank.md, "The 2×10⁵ study")
 };
 
 struct FlowStepInfo {

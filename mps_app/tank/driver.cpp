@@ -106,7 +106,8 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
       {"viscous_share", viscous_seconds / share_base},
       {"spacing", st.spacing},
       {"dt", st.dt},
-      {"threads", omp_get_max_threads()}};
+      {"threads", omp_get_max_threads()},
+      {"cycle_coefficients", s.cycle_coefficients}};
   if (o.checkpoints) o.checkpoints->annotate(j, r);
   std::ofstream(o.out + "/summary.json") << j.dump(2) << "\n";
   // The last field, for the pictures (scripts/plot_tank.py) and restarts.

@@ -110,6 +110,7 @@ flow::FlowParams<3> flow_params(const Scene& s, const TankState& st) {
   fp.wall_bc = pp::VelocityBc::no_slip;
   fp.backend = s.pressure_solver;
   fp.tolerance = s.tolerance;
+  fp.fixed_cycle_coefficients = s.cycle_coefficients == "fixed";
   fp.incremental = s.incremental_pressure;
   if (s.top == Top::slip)
     throw Error("tank: geometry.top = 'slip' needs a slip condition on one polygon; the flow solver applies one "

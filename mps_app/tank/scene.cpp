@@ -108,6 +108,8 @@ void Scene::validate() const {
   if (viscosity_solver != pressure_solver)
     throw Error("tank: solver.viscosity_solver = '" + viscosity_solver + "' differs from solver.pressure_solver = '" +
                 pressure_solver + "': the flow solver takes one backend for both solves");
+  if (cycle_coefficients != "adaptive" && cycle_coefficients != "fixed")
+    throw Error("tank: solver.cycle_coefficients = '" + cycle_coefficients + "' is not one of adaptive, fixed");
   if (mode != "moving" && mode != "quasi_static")
     throw Error("tank: solver.mode = '" + mode + "' is not one of moving, quasi_static");
   require(qs_angles >= 1 && qs_angles <= 360, "quasi_static.angles", qs_angles, "1 to 360");
@@ -166,6 +168,7 @@ Scene from_toml(TomlScene& t) {
   t.read("solver", "pressure_solver", s.pressure_solver);
   t.read("solver", "viscosity_solver", s.viscosity_solver);
   t.read("solver", "tolerance", s.tolerance);
+  t.read("solver", "cycle_coefficients", s.cycle_coefficients);
   t.read("solver", "incremental_pressure", s.incremental_pressure);
   t.read("solver", "mode", s.mode);
   t.read("quasi_static", "angles", s.qs_angles);

@@ -34,6 +34,7 @@ TEST(TankScene, CommittedFileIsTheDefaults) {
   EXPECT_DOUBLE_EQ(s.reynolds, 1.0);
   EXPECT_EQ(s.top, tank::Top::lid);
   EXPECT_EQ(s.mode, d.mode);
+  EXPECT_EQ(s.cycle_coefficients, d.cycle_coefficients);
   EXPECT_EQ(s.qs_angles, d.qs_angles);
   EXPECT_DOUBLE_EQ(s.qs_dt, d.qs_dt);
   EXPECT_EQ(s.qs_max_steps, d.qs_max_steps);
@@ -111,4 +112,14 @@ TEST(TankScene, SymmetryPeriodIsThatOfBladesAndBaffles) {
   EXPECT_NEAR(s.symmetry_period(), std::numbers::pi / 6.0, 1e-15);  // 6 blades, 4 baffles: 30 degrees
   s.baffles = 0;
   EXPECT_NEAR(s.symmetry_period(), std::numbers::pi / 3.0, 1e-15);  // the blades' 60 degrees
+}
+
+TEST(TankScene, CycleCoefficientsKeyIsReadAndABadValueRefused) {
+  EXPECT_EQ(tank::Scene{}.cycle_coefficients, "adaptive");
+  EXPECT_EQ(tank::parse_scene("[solver]\ncycle_coefficients = \"fixed\"\n", "t.toml").cycle_coefficients, "fixed");
+  EXPECT_EQ(tank::parse_scene("[solver]\ncycle_coefficients = \"adaptive\"\n", "t.toml").cycle_coefficients,
+            "adaptive");
+  const std::string e = refusal("[solver]\ncycle_coefficients = \"linear\"\n");
+  EXPECT_NE(e.find("solver.cycle_coefficients"), std::string::npos) << e;
+  EXPECT_NE(e.find("linear"), std::string::npos) << e;
 }
