@@ -179,15 +179,15 @@ const Part& TankGeometry::part_of(index_t polygon) const {
   throw Error("tank: polygon " + std::to_string(polygon) + " belongs to no part");
 }
 
-std::vector<pp::Vec<3>> fill_liquid(const TankGeometry& g, double l0, double min_clearance) {
+std::vector<pp::Vec<3>> fill_liquid(const TankGeometry& g, double l0, double min_clearance, double offset) {
   if (!(l0 > 0.0)) throw Error("tank: fill_liquid needs a positive spacing");
   std::vector<pp::Vec<3>> x;
-  const int nr = static_cast<int>(std::ceil(g.tank_radius / l0));
+  const int nr = static_cast<int>(std::ceil(g.tank_radius / l0)) + 1;
   const int nz = static_cast<int>(std::floor(g.height / l0));
   for (int k = 0; k < nz; ++k)
     for (int j = -nr; j < nr; ++j)
       for (int i = -nr; i < nr; ++i) {
-        const pp::Vec<3> p((i + 0.5) * l0, (j + 0.5) * l0, (k + 0.5) * l0);
+        const pp::Vec<3> p((i + offset) * l0, (j + offset) * l0, (k + 0.5) * l0);
         if (std::hypot(p[0], p[1]) > g.tank_radius) continue;
         if (g.clearance(p) >= min_clearance) x.push_back(p);
       }

@@ -75,7 +75,12 @@ void build_tank(const Scene& s, TankGeometry& g);
 
 // Liquid particles on a cubic lattice of spacing l0 (cell centres, the lattice centred on the
 // axis), kept where they are at least min_clearance from every wall.
-std::vector<pp::Vec<3>> fill_liquid(const TankGeometry& g, double l0, double min_clearance);
+// offset: the lattice's x and y planes at (i + offset) l0. At 0.5 (the moving run's) the baffles'
+// mid-planes x = 0, y = 0 fall between two planes, whose particles sit 0.33 l0 from the faces at
+// 3e4 and are removed by the clearance: the liquid's first row is then 1.33 l0 from a baffle and
+// 2.7 l0 from its mirrors. At 0 the mid-planes are lattice planes (their particles inside the
+// plate), and the first row sits (1 - thickness/2) from each face (docs/tank.md, session 9).
+std::vector<pp::Vec<3>> fill_liquid(const TankGeometry& g, double l0, double min_clearance, double offset = 0.5);
 
 // OBJ of the polygons, one `o` object per body (tank, impeller), read back by read_obj<3>.
 void write_obj(const std::string& path, const pp::Walls<3>& walls);

@@ -69,7 +69,7 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
   csv.precision(10);
   steps_csv.precision(10);
   csv << "t,revolutions,torque,pressure,viscous,Np\n";
-  steps_csv << "angle_deg,step,torque,pressure,viscous,tank_torque,control_torque_1,control_torque_2,max_change\n";
+  steps_csv << "angle_deg,step,torque,pressure,viscous,tank_torque,control_torque_1,control_torque_2,max_change,growth,turn\n";
   const double period = s.symmetry_period(), omega = s.omega();
   const auto t_run = Clock::now();
   double pressure_seconds = 0.0, viscous_seconds = 0.0, step_seconds = 0.0;
@@ -82,7 +82,7 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
     AngleResult a;
     a.angle = period * k / s.qs_angles;
     TankState st;
-    prepare(s, st, a.angle);
+    prepare(s, st, a.angle, s.qs_lattice_offset);
     if (k == 0) {
       write_obj(o.out + "/tank.obj", st.geometry.walls);
       pp::write_walls_vtu<3>(o.out + "/tank_walls.vtu", st.geometry.walls);
@@ -114,9 +114,33 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
                    k + 1, s.qs_angles, period * 180 / std::numbers::pi, layout.size(), st.spacing, fp.dt, s.qs_dt,
                    s.reynolds);
     std::vector<double> drive;
+    // The march's change a step, delta_n = s_{n+1} - s_n, follows delta_{n+1} = J delta_n (the step
+    // is affine on a frozen layout): the ratio of its norms is the dominant growth factor and its
+    // turn (the cosine between successive changes) says whether that mode alternates (-1) or
+    // creeps (+1).
+    std::vector<pp::Vec<3>> du_prev;
+    std::vector<double> dp_prev;
+    double growth = 0.0, turn = 0.0;
     const double tip_speed = std::numbers::pi * s.speed * s.swept_diameter();
     for (int n = 1; n <= s.qs_max_steps; ++n) {
+      const std::vector<pp::Vec<3>> u_before = solver.velocities();
+      const std::vector<double> p_before = solver.pressures();
       const auto fi = flow::frozen_step<3>(solver, layout);
+      {
+        std::vector<pp::Vec<3>> du(u_before.size());
+        std::vector<double> dp(p_before.size());
+        double nn = 0.0, np = 0.0, dot = 0.0;
+        for (std::size_t i = 0; i < du.size(); ++i) {
+          du[i] = solver.velocities()[i] - u_before[i];
+          dp[i] = solver.pressures()[i] - p_before[i];
+          nn += du[i].squaredNorm();
+          if (!du_prev.empty()) np += du_prev[i].squaredNorm(), dot += du[i].dot(du_prev[i]);
+        }
+        growth = np > 0.0 ? std::sqrt(nn / np) : 0.0;
+        turn = np > 0.0 && nn > 0.0 ? dot / std::sqrt(nn * np) : 0.0;
+        du_prev = std::move(du);
+        dp_prev = std::move(dp);
+      }
       a.steps = n;
       ++total_steps;
       step_seconds += fi.step.seconds;
@@ -148,16 +172,17 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
       }
       steps_csv << a.angle * 180 / std::numbers::pi << ',' << n << ',' << a.impeller.drive << ','
                 << a.impeller.drive_pressure << ',' << a.impeller.drive_viscous << ',' << a.tank.total << ','
-                << a.control[0].drive << ',' << a.control[1].drive << ',' << fi.max_change / tip_speed << '\n';
+                << a.control[0].drive << ',' << a.control[1].drive << ',' << fi.max_change / tip_speed << ',' << growth
+                << ',' << turn << '\n';
       steps_csv.flush();
       if (o.progress && (n % 10 == 0 || n == 1))
         std::fprintf(stderr, "tank quasi-static: step %d  drive torque %.5g N m (pressure %.3g, viscous %.3g)  "
                      "tank %.5g N m  control %.5g / %.5g N m  change/10 steps %.2e  max |du| %.2e tip speed  "
-                     "at r %.3g z %.3g theta %.0f deg, p there %.3g Pa  step %.3g s\n", n, a.impeller.drive,
+                     "at r %.3g z %.3g theta %.0f deg, p there %.3g Pa  growth %.4f turn %+.3f  step %.3g s\n", n, a.impeller.drive,
                      a.impeller.drive_pressure, a.impeller.drive_viscous, a.tank.total, a.control[0].drive,
                      a.control[1].drive, change, fi.max_change / tip_speed, layout[fi.max_at].head<2>().norm(),
                      layout[fi.max_at][2], std::atan2(layout[fi.max_at][1], layout[fi.max_at][0]) * 180 / std::numbers::pi,
-                     st.pressure[fi.max_at], fi.step.seconds);
+                     st.pressure[fi.max_at], growth, turn, fi.step.seconds);
       if (n >= s.qs_min_steps && change < s.qs_tolerance) {
         a.steady = true;
         break;
@@ -172,6 +197,16 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
     std::snprintf(name, sizeof name, "/liquid_angle_%02d.vtu", k);
     pp::write_vtu<3>(o.out + name, particle_set(st));
     if (k + 1 == s.qs_angles) pp::write_csv<3>(o.out + "/liquid_final.csv", particle_set(st));
+    {
+      // The last step's change per particle: where a mode that still grows sits.
+      std::snprintf(name, sizeof name, "/change_angle_%02d.csv", k);
+      std::ofstream ch(o.out + name);
+      ch.precision(8);
+      ch << "x,y,z,du_x,du_y,du_z,dp\n";
+      for (std::size_t i = 0; i < du_prev.size(); ++i)
+        ch << layout[i][0] << ',' << layout[i][1] << ',' << layout[i][2] << ',' << du_prev[i][0] << ','
+           << du_prev[i][1] << ',' << du_prev[i][2] << ',' << dp_prev[i] << '\n';
+    }
     if (o.progress)
       std::fprintf(stderr, "tank quasi-static: angle %.2f deg %s after %d steps (%.1f s): drive torque %.5g N m "
                    "(pressure %.3g), Np %.4g; tank %.5g N m (%.3f of it); through r = %.3g m: %.5g N m, r = %.3g m: "

@@ -49,7 +49,7 @@ void open_ring_csv(std::ofstream& ring, const std::string& path, long first) {
 }
 }  // namespace
 
-void prepare(const Scene& s, TankState& st, double angle) {
+void prepare(const Scene& s, TankState& st, double angle, double lattice_offset) {
   s.validate();
   build_tank(s, st.geometry);
   if (angle != 0.0) st.geometry.advance(angle / s.omega());
@@ -58,7 +58,7 @@ void prepare(const Scene& s, TankState& st, double angle) {
   st.dt = s.courant * st.spacing / tip_speed;
   st.steps_per_revolution = static_cast<int>(std::ceil(1.0 / (s.speed * st.dt)));
   st.dt = 1.0 / (s.speed * st.steps_per_revolution);  // a whole number of steps per revolution
-  st.position = fill_liquid(st.geometry, st.spacing, 0.5 * st.spacing);
+  st.position = fill_liquid(st.geometry, st.spacing, 0.5 * st.spacing, lattice_offset);
   st.velocity.assign(st.position.size(), pp::Vec<3>::Zero());
   st.pressure.assign(st.position.size(), 0.0);
 }

@@ -32,7 +32,8 @@ struct TankState {
 
 // Geometry + liquid at rest (the lattice kept half a spacing from the walls), the impeller
 // turned by `angle` (rad) before the fill (the frozen-rotor evaluation's angles).
-void prepare(const Scene& s, TankState& state, double angle = 0.0);
+// lattice_offset: fill_liquid's (the moving run keeps 0.5).
+void prepare(const Scene& s, TankState& state, double angle = 0.0, double lattice_offset = 0.5);
 
 // The flow solver's parameters of the moving run (the quasi-static one changes a few).
 flow::FlowParams<3> flow_params(const Scene& s, const TankState& state);

@@ -116,6 +116,7 @@ void Scene::validate() const {
   require(qs_min_steps >= 1 && qs_min_steps <= qs_max_steps, "quasi_static.min_steps", qs_min_steps,
           "1 to quasi_static.max_steps");
   require(qs_tolerance > 0 && qs_tolerance < 1, "quasi_static.tolerance", qs_tolerance, "(0, 1)");
+  require(qs_lattice_offset >= 0 && qs_lattice_offset < 1, "quasi_static.lattice_offset", qs_lattice_offset, "[0, 1)");
   require(vtu_per_revolution >= 0 && vtu_per_revolution <= 1000, "output.vtu_per_revolution",
           vtu_per_revolution, "0 to 1000");
   // The thinnest gap must hold fluid particles: between the blade tip and the baffles.
@@ -173,6 +174,7 @@ Scene from_toml(TomlScene& t) {
   t.read("quasi_static", "max_steps", s.qs_max_steps);
   t.read("quasi_static", "min_steps", s.qs_min_steps);
   t.read("quasi_static", "tolerance", s.qs_tolerance);
+  t.read("quasi_static", "lattice_offset", s.qs_lattice_offset);
   t.read("output", "vtu_per_revolution", s.vtu_per_revolution);
   t.finish();
   try {

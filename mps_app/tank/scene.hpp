@@ -71,6 +71,10 @@ struct Scene {
   int qs_max_steps = 200;      // pseudo-time steps at most per angle
   int qs_min_steps = 40;       // and at least
   double qs_tolerance = 2e-3;  // steady: the drive torque changed less than this fraction over the last 10 steps
+  // The fill's lattice offset in x and y, in l0 (tank/geometry.hpp fill_liquid): 0 puts the four
+  // baffles' mid-planes on lattice planes; 0.5 (the moving run's) left a 1.33 l0 void beside
+  // every baffle at 3e4, where a mode grew 15 % a step (docs/tank.md, session 9).
+  double qs_lattice_offset = 0.0;
   // [output]
   int vtu_per_revolution = 4;  // VTU frames per revolution, 0 = none
 

@@ -94,3 +94,36 @@ TEST(TankQuasiStatic, TinyRunWritesTheRunsColumnsAndKeys) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   std::filesystem::remove_all(dir);
 }
+
+// The frozen march's fast mode at 3e4 (docs/tank.md, session 9) sat in the column beside every
+// baffle's face next to the tank's wall, where the fill left the first row 1.33 l0 from the face
+// (2.7 l0 from its mirrors: a void in the neighbourhood across which the operators' rows are
+// poorly determined). The quasi-static fill puts the baffles' mid-planes on lattice planes: the
+// first row beside each face is then within 0.9 l0 of it, the moving run's fill (offset 0.5)
+// is not.
+TEST(TankQuasiStatic, FillLeavesNoVoidBesideTheBaffles) {
+  tank::Scene s;
+  s.particles = 30000;
+  auto nearest_row = [&s](double offset) {
+    tank::TankState st;
+    tank::prepare(s, st, 0.0, offset);
+    const double half = 0.5 * s.baffle_thickness * s.T(), inner = 0.5 * s.T() * (1.0 - 2.0 * s.baffle_width);
+    double worst = 0.0;  // over the heights: the largest gap between a baffle face and its first row
+    for (int b = 0; b < s.baffles; ++b) {
+      const double a = 2.0 * std::numbers::pi * b / s.baffles;
+      const Eigen::Vector3d e(std::cos(a), std::sin(a), 0.0), t(-std::sin(a), std::cos(a), 0.0);
+      for (double side : {-1.0, 1.0}) {
+        double nearest = 1e9;
+        for (const auto& x : st.position) {
+          const double along = x.dot(e), across = side * x.dot(t) - half;
+          if (along > inner + st.spacing && along < 0.5 * s.T() - st.spacing && across > 0.0)
+            nearest = std::min(nearest, across);
+        }
+        worst = std::max(worst, nearest / st.spacing);
+      }
+    }
+    return worst;
+  };
+  EXPECT_LT(nearest_row(s.qs_lattice_offset), 0.9);
+  EXPECT_GT(nearest_row(0.5), 1.2);  // the void the mode grew in
+}

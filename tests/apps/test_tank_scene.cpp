@@ -104,6 +104,8 @@ TEST(TankScene, QuasiStaticKeysAreReadAndRefusedWithTheirKey) {
   EXPECT_NE(refusal("[quasi_static]\ntolerance = 0.0\n").find("quasi_static.tolerance"), std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\nmin_steps = 300\n").find("quasi_static.min_steps"), std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\nstep = 3\n").find("quasi_static.step"), std::string::npos);
+  EXPECT_NE(refusal("[quasi_static]\nlattice_offset = 1.5\n").find("quasi_static.lattice_offset"), std::string::npos);
+  EXPECT_DOUBLE_EQ(tank::parse_scene("[quasi_static]\nlattice_offset = 0.5\n", "t.toml").qs_lattice_offset, 0.5);
 }
 
 TEST(TankScene, SymmetryPeriodIsThatOfBladesAndBaffles) {
