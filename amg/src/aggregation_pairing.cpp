@@ -26,60 +26,64 @@ namespace {
 // A thread's arrays, sized for the largest block it pairs and reused for the next blocks
 // (fresh memory costs a page fault per 4 KB page on first touch).
 struct BlockWork {
-  std::vector<index_t> ptr, col, m, head, relabel;
+  std::vector<index_t> ptr, col, m, key, relabel;
   std::vector<double> val;
   std::vector<char> marked;
-  struct Node {
-    index_t next, prev, key;
-  };
-  std::vector<Node> node;  // the bucket lists, one node per row (next, prev, key together)
+  std::vector<std::vector<index_t>> stack;  // the buckets, one stack of rows per count
 };
 
-// Doubly linked buckets of unmarked rows keyed by their count m_i of unmarked rows that
-// strongly depend on them. Counts only decrease, so the minimum is found by a scan that moves
-// down with the decrements and up past empty buckets: O(n + nnz) in all.
+// Buckets of unmarked rows keyed by their count m_i of unmarked rows that strongly depend on
+// them; among equal counts the row inserted last comes out first. Counts only decrease, so the
+// minimum is found by a scan that moves down with the decrements and up past empty buckets.
+//
+// Each bucket is a stack with lazy deletion: a decrement pushes the row onto the next bucket
+// and leaves its old entry behind, recognised as stale when popped because the row's key is no
+// longer that bucket's (a row enters each bucket at most once: keys only decrease). The top's
+// first valid entry is the last row inserted among those present, so rows come out in the
+// order of the doubly linked lists this replaces, whose four random accesses per decrement
+// (the node, its two neighbours, the new head; 12 bytes a row, past the L2 cache for a 65 536-
+// row block) were most of the pairing's time; now a decrement touches key[i] (4 bytes a row)
+// and the top of a stack.
 class Buckets {
  public:
-  Buckets(BlockWork& w, index_t n, index_t max_key) : head_(w.head), node_(w.node) {
-    head_.assign(static_cast<std::size_t>(max_key) + 1, -1);
-    node_.assign(static_cast<std::size_t>(n), {-1, -1, -1});
+  Buckets(BlockWork& w, index_t n, index_t max_key) : key_(w.key), stack_(w.stack) {
+    if (stack_.size() < static_cast<std::size_t>(max_key) + 1)
+      stack_.resize(static_cast<std::size_t>(max_key) + 1);
+    for (std::size_t k = 0; k <= static_cast<std::size_t>(max_key); ++k) stack_[k].clear();
+    keys_ = max_key + 1;
+    key_.assign(static_cast<std::size_t>(n), -1);
   }
   void insert(index_t i, index_t key) {
-    BlockWork::Node& x = node_[i];
-    x.key = key;
-    x.prev = -1;
-    x.next = head_[key];
-    if (head_[key] >= 0) node_[head_[key]].prev = i;
-    head_[key] = i;
+    key_[i] = key;
+    stack_[key].push_back(i);
     min_ = std::min(min_, key);
   }
-  void remove(index_t i) {
-    BlockWork::Node& x = node_[i];
-    if (x.key < 0) return;
-    if (x.prev >= 0) node_[x.prev].next = x.next;
-    else head_[x.key] = x.next;
-    if (x.next >= 0) node_[x.next].prev = x.prev;
-    x.key = -1;
-  }
+  void remove(index_t i) { key_[i] = -1; }
   void decrement(index_t i) {
-    const index_t key = node_[i].key;
+    const index_t key = key_[i];
     if (key <= 0) return;
-    remove(i);
     insert(i, key - 1);
   }
   // The unmarked row with the smallest count, or -1 when none is left.
   index_t pop_min() {
-    const auto keys = static_cast<index_t>(head_.size());
-    while (min_ < keys && head_[min_] < 0) ++min_;
-    if (min_ >= keys) return -1;
-    const index_t i = head_[min_];
-    remove(i);
-    return i;
+    for (; min_ < keys_; ++min_) {
+      std::vector<index_t>& s = stack_[min_];
+      while (!s.empty()) {
+        const index_t i = s.back();
+        s.pop_back();
+        if (key_[i] == min_) {
+          key_[i] = -1;
+          return i;
+        }
+      }
+    }
+    return -1;
   }
 
  private:
-  std::vector<index_t>& head_;
-  std::vector<BlockWork::Node>& node_;
+  std::vector<index_t>& key_;
+  std::vector<std::vector<index_t>>& stack_;
+  index_t keys_ = 0;
   index_t min_ = 0;
 };
 
@@ -163,14 +167,17 @@ index_t pair_block(const CsrView& s, double strength, const std::vector<char>& e
   index_t* agg = aggregate + lo;
   for (index_t il = buckets.pop_min(); il >= 0; il = buckets.pop_min()) {
     // Partner: the unmarked strong neighbour with the most negative coupling (the first in
-    // column order among equals).
+    // column order among equals). Selects, not branches: whether a neighbour is still unmarked
+    // is a coin toss, and this loop was the pairing's largest cost (a quarter of it by perf).
     index_t partner = -1;
     double best = 0;
-    for (index_t q = w.ptr[il]; q < w.ptr[il + 1]; ++q)
-      if (!w.marked[w.col[q]] && w.val[q] < best) {
-        best = w.val[q];
-        partner = w.col[q];
-      }
+    for (index_t q = w.ptr[il]; q < w.ptr[il + 1]; ++q) {
+      const index_t j = w.col[q];
+      const double v = w.val[q];
+      const bool better = (w.marked[j] == 0) & (v < best);
+      best = better ? v : best;
+      partner = better ? j : partner;
+    }
     agg[il] = count;
     mark(il);
     if (partner >= 0) {
@@ -192,6 +199,40 @@ index_t pair_block(const CsrView& s, double strength, const std::vector<char>& e
   return count;
 }
 
+// crossing(r) = entries (i, j) with i < r <= j; with a symmetric pattern it grows from r to
+// r + 1 by the entries above the diagonal in row r less those below it: this step.
+index_t crossing_step(const CsrView& s, index_t r) {
+  index_t below = 0, above = 0;
+  for (offset_t k = s.row_ptr[r]; k < s.row_ptr[r + 1]; ++k) {
+    below += s.col[k] < r;
+    above += s.col[k] > r;
+  }
+  return above - below;
+}
+
+// The cuts of pairing_block_starts from crossing[r + 1] = crossing_step(s, r), crossing[0] = 0
+// (summed here in place); 0 < block_rows < rows.
+std::vector<index_t> starts_from_crossing(std::vector<index_t>& crossing, index_t block_rows) {
+  const auto n = static_cast<index_t>(crossing.size()) - 1;
+  for (index_t r = 0; r < n; ++r) crossing[r + 1] += crossing[r];
+  std::vector<index_t> starts{0};
+  const index_t window = block_rows / 4;
+  for (long long target = block_rows; target < n; target += block_rows) {
+    const auto t = static_cast<index_t>(target);
+    const index_t lo = std::max<index_t>(starts.back() + 1, t - window);
+    const index_t hi = std::min<index_t>(n - 1, t + window);
+    index_t best = -1;
+    for (index_t r = lo; r <= hi; ++r)
+      if (best < 0 || crossing[r] < crossing[best] ||
+          (crossing[r] == crossing[best] && std::abs(r - t) < std::abs(best - t)))
+        best = r;
+    if (best > starts.back()) starts.push_back(best);
+  }
+  if (n - starts.back() < block_rows / 2 && starts.size() > 1) starts.back() = n;  // no sliver
+  else starts.push_back(n);
+  return starts;
+}
+
 }  // namespace
 
 Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
@@ -206,24 +247,37 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
   detail::assign_large(out.aggregate, n, index_t{-1});
   std::vector<char> excluded = detail::large_vector<char>(n, 0);
 
-  // Rows left out: strongly diagonally dominant (a_ii >= delta sum_j |a_ij|), which includes
-  // rows without off-diagonal entries (Dirichlet rows kept in the system).
-  if (exclude_dominant) {
-#pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
+  // One pass over the rows for two things (each was a pass of its own, about one fine SpMV each
+  // on the seed's matrix): the rows left out, strongly diagonally dominant (a_ii >= delta
+  // sum_j |a_ij|, which includes rows without off-diagonal entries: Dirichlet rows kept in the
+  // system), and the crossing counts that place the block cuts (pairing_block_starts).
+  const bool blocked = p.block_rows > 0 && p.block_rows < n;
+  std::vector<index_t> crossing;
+  if (blocked) crossing.assign(static_cast<std::size_t>(n) + 1, 0);
+  bool any_excluded = false;
+  if (exclude_dominant || blocked) {
+#pragma omp parallel for schedule(static) reduction(|| : any_excluded) if (n > detail::kParallelRows)
     for (index_t i = 0; i < n; ++i) {
-      double diag = 0, off = 0;
-      for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k)
-        (a.col[k] == i ? diag : off) += a.col[k] == i ? a.val[k] : std::abs(a.val[k]);
-      if (diag >= p.diagonal_dominance * off) excluded[i] = 1;
+      if (exclude_dominant) {
+        double diag = 0, off = 0;
+        for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) {
+          const bool d = a.col[k] == i;  // both sums updated: no branch per entry
+          diag += d ? a.val[k] : 0.0;
+          off += d ? 0.0 : std::abs(a.val[k]);
+        }
+        if (diag >= p.diagonal_dominance * off) {
+          excluded[i] = 1;
+          any_excluded = true;
+        }
+      }
+      if (blocked) crossing[i + 1] = crossing_step(s, i);
     }
   }
-  bool any_excluded = false;
-  if (exclude_dominant)
-    any_excluded = std::find(excluded.begin(), excluded.end(), char{1}) != excluded.end();
 
   // Blocks of rows, set by the parameter and the matrix and never by the thread count, pair
   // independently and in parallel: the aggregates are the same at any number of threads.
-  const std::vector<index_t> starts = pairing_block_starts(s, p.block_rows);
+  const std::vector<index_t> starts =
+      blocked ? starts_from_crossing(crossing, p.block_rows) : std::vector<index_t>{0, n};
   const auto nblocks = static_cast<index_t>(starts.size()) - 1;
   const bool parallel = nblocks > 1 && n > detail::kParallelRows;
   int threads = 1;
@@ -248,35 +302,10 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
 std::vector<index_t> pairing_block_starts(const CsrView& s, index_t block_rows) {
   const index_t n = s.rows;
   if (block_rows <= 0 || block_rows >= n) return {0, n};
-  // crossing(r) = entries (i, j) with i < r <= j; with a symmetric pattern it grows from r to
-  // r + 1 by the entries above the diagonal in row r less those below it.
   std::vector<index_t> crossing(static_cast<std::size_t>(n) + 1, 0);
 #pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
-  for (index_t r = 0; r < n; ++r) {
-    index_t below = 0, above = 0;
-    for (offset_t k = s.row_ptr[r]; k < s.row_ptr[r + 1]; ++k) {
-      below += s.col[k] < r;
-      above += s.col[k] > r;
-    }
-    crossing[r + 1] = above - below;
-  }
-  for (index_t r = 0; r < n; ++r) crossing[r + 1] += crossing[r];
-  std::vector<index_t> starts{0};
-  const index_t window = block_rows / 4;
-  for (long long target = block_rows; target < n; target += block_rows) {
-    const auto t = static_cast<index_t>(target);
-    const index_t lo = std::max<index_t>(starts.back() + 1, t - window);
-    const index_t hi = std::min<index_t>(n - 1, t + window);
-    index_t best = -1;
-    for (index_t r = lo; r <= hi; ++r)
-      if (best < 0 || crossing[r] < crossing[best] ||
-          (crossing[r] == crossing[best] && std::abs(r - t) < std::abs(best - t)))
-        best = r;
-    if (best > starts.back()) starts.push_back(best);
-  }
-  if (n - starts.back() < block_rows / 2 && starts.size() > 1) starts.back() = n;  // no sliver
-  else starts.push_back(n);
-  return starts;
+  for (index_t r = 0; r < n; ++r) crossing[r + 1] = crossing_step(s, r);
+  return starts_from_crossing(crossing, block_rows);
 }
 
 }  // namespace pamg

@@ -16,11 +16,22 @@
 namespace pamg {
 namespace {
 
+// Appends n entries to a coarse matrix's array or to a thread's (ThreadArray below).
+template <class T>
+void append(std::vector<T>& v, const T* p, std::size_t n) {
+  v.insert(v.end(), p, p + n);
+}
+
 // Coarse rows [begin, end) appended to col/val, each sorted by column; their lengths go to
 // len[ic]. where[J] is the position of coarse column J in col if J is in the current row; any
 // value below col.size() at the row's start is stale (an earlier row), so where needs setting
 // to -1 once per call, not per row. A row's entries are summed in fine-row, then fine-column
 // order whichever thread builds it: the coarse matrix does not depend on the thread count.
+//
+// Each row is built without branches in a small scratch row (L1-resident), then sorted there and
+// appended: whether a fine entry starts a coarse entry or adds to one is a coin toss on these
+// matrices, and as a branch it cost a misprediction every other entry (the product of the seed's
+// 10^6 matrix took 9 fine SpMV-equivalents, about 30 cycles per fine entry).
 template <class ColArray, class ValArray>
 void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index_t>& ptr,
                 const std::vector<index_t>& members, index_t begin, index_t end,
@@ -34,36 +45,54 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
   const index_t* first = ptr.data();
   const index_t* member = members.data();
   offset_t* where = where_array.data();
+  thread_local std::vector<index_t> scratch_col;
+  thread_local std::vector<double> scratch_val;
   for (index_t ic = begin; ic < end; ++ic) {
-    const std::size_t row_start = col.size();
+    const auto row_start = static_cast<offset_t>(col.size());
+    offset_t bound = 0;
+    for (index_t m = first[ic]; m < first[ic + 1]; ++m)
+      bound += row_ptr[member[m] + 1] - row_ptr[member[m]];
+    if (static_cast<std::size_t>(bound) >= scratch_col.size()) {
+      scratch_col.resize(static_cast<std::size_t>(bound) + 1);
+      scratch_val.resize(static_cast<std::size_t>(bound) + 1);
+    }
+    index_t* sc = scratch_col.data();
+    double* sv = scratch_val.data();
+    offset_t n = 0;
+    sv[0] = 0.0;
     for (index_t m = first[ic]; m < first[ic + 1]; ++m) {
       const index_t i = member[m];
       for (offset_t k = row_ptr[i]; k < row_ptr[i + 1]; ++k) {
         const index_t jc = aggregate[fine_col[k]];
-        if (jc < 0) continue;
-        if (where[jc] < static_cast<offset_t>(row_start)) {
-          where[jc] = static_cast<offset_t>(col.size());
-          col.push_back(jc);
-          val.push_back(fine_val[k]);
-        } else {
-          val[where[jc]] += fine_val[k];
-        }
+        if (jc < 0) continue;  // rows left out: rare, a predictable branch
+        // pos = n for a new coarse column, else its place; slot n is kept at +0.0, so a new
+        // entry's sum 0.0 + a_ij is a_ij (arithmetic selects: as ternaries GCC made branches).
+        const offset_t w = where[jc] - row_start;
+        const offset_t fresh = w < 0;
+        const offset_t pos = w + fresh * (n - w);
+        where[jc] = row_start + pos;
+        sc[pos] = jc;
+        sv[pos] += fine_val[k];
+        n += fresh;
+        sv[n] = 0.0;
       }
     }
     // Sort the (short) row by column: insertion sort of (col, val) pairs.
-    for (std::size_t p = row_start + 1; p < col.size(); ++p) {
-      const index_t cj = col[p];
-      const double cv = val[p];
-      std::size_t q = p;
-      while (q > row_start && col[q - 1] > cj) {
-        col[q] = col[q - 1];
-        val[q] = val[q - 1];
+    for (offset_t p = 1; p < n; ++p) {
+      const index_t cj = sc[p];
+      const double cv = sv[p];
+      offset_t q = p;
+      while (q > 0 && sc[q - 1] > cj) {
+        sc[q] = sc[q - 1];
+        sv[q] = sv[q - 1];
         --q;
       }
-      col[q] = cj;
-      val[q] = cv;
+      sc[q] = cj;
+      sv[q] = cv;
     }
-    len[ic] = static_cast<offset_t>(col.size() - row_start);
+    append(col, sc, static_cast<std::size_t>(n));
+    append(val, sv, static_cast<std::size_t>(n));
+    len[ic] = n;
   }
 }
 
@@ -85,8 +114,10 @@ class ThreadArray {
   explicit ThreadArray(std::size_t n)
       : data_(static_cast<T*>(detail::huge_page_alloc(std::max<std::size_t>(n, 1) * sizeof(T)))) {}
   std::size_t size() const { return size_; }
-  void push_back(T v) { data_[size_++] = v; }
-  T& operator[](std::size_t i) { return data_[i]; }
+  void append(const T* p, std::size_t n) {
+    std::copy(p, p + n, data_.get() + size_);
+    size_ += n;
+  }
   const T* data() const { return data_.get(); }
 
  private:
@@ -96,6 +127,11 @@ class ThreadArray {
   std::unique_ptr<T[], Free> data_;
   std::size_t size_ = 0;
 };
+
+template <class T>
+void append(ThreadArray<T>& v, const T* p, std::size_t n) {
+  v.append(p, n);
+}
 
 }  // namespace
 
