@@ -159,8 +159,14 @@ index_t pair_block(const CsrView& s, double strength, const std::vector<char>& e
   auto mark = [&](index_t il) {
     w.marked[il] = 1;
     buckets.remove(il);
-    for (index_t q = w.ptr[il]; q < w.ptr[il + 1]; ++q)
-      if (!w.marked[w.col[q]]) buckets.decrement(w.col[q]);
+    for (index_t q = w.ptr[il]; q < w.ptr[il + 1]; ++q) {
+      const index_t j = w.col[q];
+      if (w.marked[j]) continue;
+      buckets.decrement(j);
+      // The rows whose counts fall are the next ones popped: fetch their strong sets now.
+      __builtin_prefetch(w.col.data() + w.ptr[j]);
+      __builtin_prefetch(w.val.data() + w.ptr[j]);
+    }
   };
 
   index_t count = 0;
