@@ -262,7 +262,8 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
   if (blocked) crossing.assign(static_cast<std::size_t>(n) + 1, 0);
   bool any_excluded = false;
   if (exclude_dominant || blocked) {
-#pragma omp parallel for schedule(static) reduction(|| : any_excluded) if (n > detail::kParallelRows)
+#pragma omp parallel for schedule(static) reduction(|| : any_excluded) \
+    if (n > detail::kParallelRows)
     for (index_t i = 0; i < n; ++i) {
       if (exclude_dominant) {
         double diag = 0, off = 0;
