@@ -19,7 +19,7 @@ namespace {
 // Appends n entries to a coarse matrix's array or to a thread's (ThreadArray below).
 template <class T>
 void append(std::vector<T>& v, const T* p, std::size_t n) {
-  v.insert(v.end(), p, p + n);
+  for (std::size_t k = 0; k < n; ++k) v.push_back(p[k]);  // inline: a memmove call per row cost more
 }
 
 // Coarse rows [begin, end) appended to col/val, each sorted by column; their lengths go to
@@ -28,11 +28,13 @@ void append(std::vector<T>& v, const T* p, std::size_t n) {
 // to -1 once per call, not per row. A row's entries are summed in fine-row, then fine-column
 // order whichever thread builds it: the coarse matrix does not depend on the thread count.
 //
-// Each row is built without branches in a small scratch row (L1-resident), then sorted there and
-// appended: whether a fine entry starts a coarse entry or adds to one is a coin toss on these
-// matrices, and as a branch it cost a misprediction every other entry (the product of the seed's
-// 10^6 matrix took 9 fine SpMV-equivalents, about 30 cycles per fine entry).
-template <class ColArray, class ValArray>
+// Each row is built in a small scratch row (L1-resident), then sorted there and appended. With
+// Selects, without branches: whether a fine entry starts a coarse entry or adds to one is a coin
+// toss on particle matrices, and as a branch it cost a misprediction every other entry (the
+// fine -> pairs product of the seed's 10^6 matrix: 0.112 s with the branch, 0.095 s with
+// selects). On grid stencils the branch is learnt, and the selects' extra stores cost more
+// (2D 5-point: 0.024 s against 0.033 s; 3D 7-point 0.030 against 0.038): see use_selects.
+template <bool Selects, class ColArray, class ValArray>
 void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index_t>& ptr,
                 const std::vector<index_t>& members, index_t begin, index_t end,
                 std::vector<offset_t>& where_array, ColArray& col, ValArray& val, offset_t* len) {
@@ -65,16 +67,24 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
       for (offset_t k = row_ptr[i]; k < row_ptr[i + 1]; ++k) {
         const index_t jc = aggregate[fine_col[k]];
         if (jc < 0) continue;  // rows left out: rare, a predictable branch
-        // pos = n for a new coarse column, else its place; slot n is kept at +0.0, so a new
-        // entry's sum 0.0 + a_ij is a_ij (arithmetic selects: as ternaries GCC made branches).
         const offset_t w = where[jc] - row_start;
-        const offset_t fresh = w < 0;
-        const offset_t pos = w + fresh * (n - w);
-        where[jc] = row_start + pos;
-        sc[pos] = jc;
-        sv[pos] += fine_val[k];
-        n += fresh;
-        sv[n] = 0.0;
+        if constexpr (Selects) {
+          // pos = n for a new coarse column, else its place; slot n is kept at +0.0, so a new
+          // entry's sum 0.0 + a_ij is a_ij (arithmetic selects: as ternaries GCC made branches).
+          const offset_t fresh = w < 0;
+          const offset_t pos = w + fresh * (n - w);
+          where[jc] = row_start + pos;
+          sc[pos] = jc;
+          sv[pos] += fine_val[k];
+          n += fresh;
+          sv[n] = 0.0;
+        } else if (w < 0) {
+          where[jc] = row_start + n;
+          sc[n] = jc;
+          sv[n++] = fine_val[k];
+        } else {
+          sv[w] += fine_val[k];
+        }
       }
     }
     // Sort the (short) row by column: insertion sort of (col, val) pairs.
@@ -94,6 +104,21 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
     append(val, sv, static_cast<std::size_t>(n));
     len[ic] = n;
   }
+}
+
+// Selects pay where the branch is a coin toss: on particle matrices, whose rows are long
+// (the seed's MPS 2D: 13.1 entries a row, its pair matrix 10.7, 3D 7-point's pair matrix about
+// 10, all faster with selects), not on grid stencils (5 and 7 entries, the 2D pair matrix about
+// 8, all faster with the branch). Measured so; the row length is the proxy, not the cause.
+bool use_selects(const CsrView& a) { return a.nnz() >= 10 * static_cast<offset_t>(a.rows); }
+
+template <class ColArray, class ValArray>
+void build_rows_any(bool selects, const CsrView& a, const Aggregates& agg,
+                    const std::vector<index_t>& ptr, const std::vector<index_t>& members,
+                    index_t begin, index_t end, std::vector<offset_t>& where, ColArray& col,
+                    ValArray& val, offset_t* len) {
+  if (selects) build_rows<true>(a, agg, ptr, members, begin, end, where, col, val, len);
+  else build_rows<false>(a, agg, ptr, members, begin, end, where, col, val, len);
 }
 
 // The marker array of the calling thread, n entries of -1. Kept between calls: a fresh 2-4 MB
@@ -140,6 +165,7 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
     throw Error("galerkin: aggregates of " + std::to_string(agg.aggregate.size()) +
                 " rows for a matrix of " + std::to_string(a.rows));
   const index_t nc = agg.count;
+  const bool selects = use_selects(a);
   // Members of each aggregate (counting sort), so that coarse rows are built independently.
   std::vector<index_t> ptr(static_cast<std::size_t>(nc) + 1, 0), members;
   for (index_t c : agg.aggregate)
@@ -166,7 +192,7 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
   detail::reserve_large(c.col, static_cast<std::size_t>(a.nnz()));
   detail::reserve_large(c.val, c.col.capacity());
   if (nthreads == 1) {
-    build_rows(a, agg, ptr, members, 0, nc, marker(nc), c.col, c.val, len);
+    build_rows_any(selects, a, agg, ptr, members, 0, nc, marker(nc), c.col, c.val, len);
     for (index_t ic = 0; ic < nc; ++ic) c.row_ptr[ic + 1] += c.row_ptr[ic];
     return c;
   }
@@ -199,8 +225,8 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
     if (t == 0) {
       index_t k = 0;
       for (; k < nchunks && !taken[k].exchange(true); ++k)
-        build_rows(a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), where, c.col, c.val,
-                   len);
+        build_rows_any(selects, a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), where,
+                       c.col, c.val, len);
       front_end = k;
     } else {
       tcol[t] = std::make_unique<ThreadArray<index_t>>(static_cast<std::size_t>(a.nnz()));
@@ -208,8 +234,8 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
       for (index_t k; (k = back.fetch_sub(1) - 1) >= 0 && !taken[k].exchange(true);) {
         owner[k] = t;
         start[k] = tcol[t]->size();
-        build_rows(a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), where, *tcol[t],
-                   *tval[t], len);
+        build_rows_any(selects, a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), where,
+                       *tcol[t], *tval[t], len);
       }
     }
   }

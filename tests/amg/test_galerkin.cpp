@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <map>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "pamg/aggregation.hpp"
@@ -14,8 +15,8 @@
 
 namespace {
 
-// A non-symmetric random matrix of n rows, about 6 entries a row, columns anywhere.
-pamg::CsrMatrix scattered_matrix(pamg::index_t n, std::uint64_t seed) {
+// A non-symmetric random matrix of n rows, about 1 + extra entries a row, columns anywhere.
+pamg::CsrMatrix scattered_matrix(pamg::index_t n, std::uint64_t seed, int extra = 5) {
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<pamg::index_t> pick(0, n - 1);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -23,7 +24,7 @@ pamg::CsrMatrix scattered_matrix(pamg::index_t n, std::uint64_t seed) {
   std::vector<double> v;
   for (pamg::index_t i = 0; i < n; ++i) {
     ri.push_back(i), ci.push_back(i), v.push_back(4.0 + u(rng));
-    for (int e = 0; e < 5; ++e) ri.push_back(i), ci.push_back(pick(rng)), v.push_back(u(rng));
+    for (int e = 0; e < extra; ++e) ri.push_back(i), ci.push_back(pick(rng)), v.push_back(u(rng));
   }
   return pamg::from_triplets(n, n, ri, ci, v, pamg::Duplicates::sum);
 }
@@ -66,25 +67,30 @@ pamg::CsrMatrix reference(const pamg::CsrMatrix& a, const pamg::Aggregates& agg)
 }
 
 TEST(Galerkin, SameMatrixAtOneTwoAndThreeThreads) {
-  // 60 000 coarse rows: above the parallel threshold (detail::kParallelRows).
-  const pamg::index_t n = 240000, nc = 60000;
-  const pamg::CsrMatrix a = scattered_matrix(n, 3);
-  const pamg::Aggregates agg = scattered_aggregates(n, nc, 4);
-  const pamg::CsrMatrix ref = reference(a, agg);
-  const int saved = omp_get_max_threads();
-  for (int threads : {1, 2, 3}) {
-    SCOPED_TRACE(threads);
-    omp_set_num_threads(threads);
-    for (int repeat = 0; repeat < 2; ++repeat) {  // the second call reuses the marker arrays
-      const pamg::CsrMatrix c = pamg::galerkin(a.view(), agg);
-      ASSERT_EQ(c.rows, nc);
-      ASSERT_EQ(c.cols, nc);
-      EXPECT_EQ(c.row_ptr, ref.row_ptr);
-      EXPECT_EQ(c.col, ref.col);
-      EXPECT_EQ(c.val, ref.val);
+  // 60 000 coarse rows: above the parallel threshold (detail::kParallelRows). About 6 entries a
+  // row and about 11: the rows are built with a branch below 10 entries a row, with selects
+  // from 10 on (galerkin.cpp, use_selects), and both must give the reference bit for bit.
+  for (const auto& [n, extra] : {std::pair<pamg::index_t, int>{240000, 5}, {100000, 10}}) {
+    SCOPED_TRACE(extra);
+    const pamg::index_t nc = 60000;
+    const pamg::CsrMatrix a = scattered_matrix(n, 3, extra);
+    const pamg::Aggregates agg = scattered_aggregates(n, nc, 4);
+    const pamg::CsrMatrix ref = reference(a, agg);
+    const int saved = omp_get_max_threads();
+    for (int threads : {1, 2, 3}) {
+      SCOPED_TRACE(threads);
+      omp_set_num_threads(threads);
+      for (int repeat = 0; repeat < 2; ++repeat) {  // the second call reuses the marker arrays
+        const pamg::CsrMatrix c = pamg::galerkin(a.view(), agg);
+        ASSERT_EQ(c.rows, nc);
+        ASSERT_EQ(c.cols, nc);
+        EXPECT_EQ(c.row_ptr, ref.row_ptr);
+        EXPECT_EQ(c.col, ref.col);
+        EXPECT_EQ(c.val, ref.val);
+      }
     }
+    omp_set_num_threads(saved);
   }
-  omp_set_num_threads(saved);
 }
 
 TEST(Galerkin, SmallerCallAfterALargerOneAtTwoThreads) {
