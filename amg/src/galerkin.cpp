@@ -16,12 +16,25 @@
 namespace pamg {
 namespace {
 
+// Appends n entries to a coarse matrix's array or to a thread's (ThreadArray below).
+template <class T>
+void append(std::vector<T>& v, const T* p, std::size_t n) {
+  for (std::size_t k = 0; k < n; ++k) v.push_back(p[k]);  // inline: a memmove call per row cost more
+}
+
 // Coarse rows [begin, end) appended to col/val, each sorted by column; their lengths go to
 // len[ic]. where[J] is the position of coarse column J in col if J is in the current row; any
 // value below col.size() at the row's start is stale (an earlier row), so where needs setting
 // to -1 once per call, not per row. A row's entries are summed in fine-row, then fine-column
 // order whichever thread builds it: the coarse matrix does not depend on the thread count.
-template <class ColArray, class ValArray>
+//
+// Each row is built in a small scratch row (L1-resident), then sorted there and appended. With
+// Selects, without branches: whether a fine entry starts a coarse entry or adds to one is a coin
+// toss on particle matrices, and as a branch it cost a misprediction every other entry (the
+// fine -> pairs product of the seed's 10^6 matrix: 0.112 s with the branch, 0.095 s with
+// selects). On grid stencils the branch is learnt, and the selects' extra stores cost more
+// (2D 5-point: 0.024 s against 0.033 s; 3D 7-point 0.030 against 0.038): see use_selects.
+template <bool Selects, class ColArray, class ValArray>
 void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index_t>& ptr,
                 const std::vector<index_t>& members, index_t begin, index_t end,
                 std::vector<offset_t>& where_array, ColArray& col, ValArray& val, offset_t* len) {
@@ -34,37 +47,78 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
   const index_t* first = ptr.data();
   const index_t* member = members.data();
   offset_t* where = where_array.data();
+  thread_local std::vector<index_t> scratch_col;
+  thread_local std::vector<double> scratch_val;
   for (index_t ic = begin; ic < end; ++ic) {
-    const std::size_t row_start = col.size();
+    const auto row_start = static_cast<offset_t>(col.size());
+    offset_t bound = 0;
+    for (index_t m = first[ic]; m < first[ic + 1]; ++m)
+      bound += row_ptr[member[m] + 1] - row_ptr[member[m]];
+    if (static_cast<std::size_t>(bound) >= scratch_col.size()) {
+      scratch_col.resize(static_cast<std::size_t>(bound) + 1);
+      scratch_val.resize(static_cast<std::size_t>(bound) + 1);
+    }
+    index_t* sc = scratch_col.data();
+    double* sv = scratch_val.data();
+    offset_t n = 0;
+    sv[0] = 0.0;
     for (index_t m = first[ic]; m < first[ic + 1]; ++m) {
       const index_t i = member[m];
       for (offset_t k = row_ptr[i]; k < row_ptr[i + 1]; ++k) {
         const index_t jc = aggregate[fine_col[k]];
-        if (jc < 0) continue;
-        if (where[jc] < static_cast<offset_t>(row_start)) {
-          where[jc] = static_cast<offset_t>(col.size());
-          col.push_back(jc);
-          val.push_back(fine_val[k]);
+        if (jc < 0) continue;  // rows left out: rare, a predictable branch
+        const offset_t w = where[jc] - row_start;
+        if constexpr (Selects) {
+          // pos = n for a new coarse column, else its place; slot n is kept at +0.0, so a new
+          // entry's sum 0.0 + a_ij is a_ij (arithmetic selects: as ternaries GCC made branches).
+          const offset_t fresh = w < 0;
+          const offset_t pos = w + fresh * (n - w);
+          where[jc] = row_start + pos;
+          sc[pos] = jc;
+          sv[pos] += fine_val[k];
+          n += fresh;
+          sv[n] = 0.0;
+        } else if (w < 0) {
+          where[jc] = row_start + n;
+          sc[n] = jc;
+          sv[n++] = fine_val[k];
         } else {
-          val[where[jc]] += fine_val[k];
+          sv[w] += fine_val[k];
         }
       }
     }
     // Sort the (short) row by column: insertion sort of (col, val) pairs.
-    for (std::size_t p = row_start + 1; p < col.size(); ++p) {
-      const index_t cj = col[p];
-      const double cv = val[p];
-      std::size_t q = p;
-      while (q > row_start && col[q - 1] > cj) {
-        col[q] = col[q - 1];
-        val[q] = val[q - 1];
+    for (offset_t p = 1; p < n; ++p) {
+      const index_t cj = sc[p];
+      const double cv = sv[p];
+      offset_t q = p;
+      while (q > 0 && sc[q - 1] > cj) {
+        sc[q] = sc[q - 1];
+        sv[q] = sv[q - 1];
         --q;
       }
-      col[q] = cj;
-      val[q] = cv;
+      sc[q] = cj;
+      sv[q] = cv;
     }
-    len[ic] = static_cast<offset_t>(col.size() - row_start);
+    append(col, sc, static_cast<std::size_t>(n));
+    append(val, sv, static_cast<std::size_t>(n));
+    len[ic] = n;
   }
+}
+
+// Selects pay where the branch is a coin toss: on particle matrices, whose rows are long
+// (the seed's MPS 2D: 13.1 entries a row, its pair matrix 10.7, 3D 7-point's pair matrix about
+// 10, all faster with selects), not on grid stencils (5 and 7 entries, the 2D pair matrix about
+// 8, all faster with the branch). Measured so; the row length is the proxy, not the cause.
+bool use_selects(const CsrView& a) { return a.nnz() >= 10 * static_cast<offset_t>(a.rows); }
+
+template <class ColArray, class ValArray>
+void build_rows_any(bool selects, const CsrView& a, const Aggregates& agg,
+                    const std::vector<index_t>& ptr, const std::vector<index_t>& members,
+                    index_t begin, index_t end, std::vector<offset_t>& where, ColArray& col,
+                    ValArray& val, offset_t* len) {
+  if (selects) build_rows<true>(a, agg, ptr, members, begin, end, where, col, val, len);
+  else build_rows<false>(a, agg, ptr, members, begin, end, where, col, val, len);
 }
 
 // The marker array of the calling thread, n entries of -1. Kept between calls: a fresh 2-4 MB
@@ -85,8 +139,10 @@ class ThreadArray {
   explicit ThreadArray(std::size_t n)
       : data_(static_cast<T*>(detail::huge_page_alloc(std::max<std::size_t>(n, 1) * sizeof(T)))) {}
   std::size_t size() const { return size_; }
-  void push_back(T v) { data_[size_++] = v; }
-  T& operator[](std::size_t i) { return data_[i]; }
+  void append(const T* p, std::size_t n) {
+    std::copy(p, p + n, data_.get() + size_);
+    size_ += n;
+  }
   const T* data() const { return data_.get(); }
 
  private:
@@ -97,6 +153,11 @@ class ThreadArray {
   std::size_t size_ = 0;
 };
 
+template <class T>
+void append(ThreadArray<T>& v, const T* p, std::size_t n) {
+  v.append(p, n);
+}
+
 }  // namespace
 
 CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
@@ -104,6 +165,7 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
     throw Error("galerkin: aggregates of " + std::to_string(agg.aggregate.size()) +
                 " rows for a matrix of " + std::to_string(a.rows));
   const index_t nc = agg.count;
+  const bool selects = use_selects(a);
   // Members of each aggregate (counting sort), so that coarse rows are built independently.
   std::vector<index_t> ptr(static_cast<std::size_t>(nc) + 1, 0), members;
   for (index_t c : agg.aggregate)
@@ -130,7 +192,7 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
   detail::reserve_large(c.col, static_cast<std::size_t>(a.nnz()));
   detail::reserve_large(c.val, c.col.capacity());
   if (nthreads == 1) {
-    build_rows(a, agg, ptr, members, 0, nc, marker(nc), c.col, c.val, len);
+    build_rows_any(selects, a, agg, ptr, members, 0, nc, marker(nc), c.col, c.val, len);
     for (index_t ic = 0; ic < nc; ++ic) c.row_ptr[ic + 1] += c.row_ptr[ic];
     return c;
   }
@@ -163,8 +225,8 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
     if (t == 0) {
       index_t k = 0;
       for (; k < nchunks && !taken[k].exchange(true); ++k)
-        build_rows(a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), where, c.col, c.val,
-                   len);
+        build_rows_any(selects, a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), where,
+                       c.col, c.val, len);
       front_end = k;
     } else {
       tcol[t] = std::make_unique<ThreadArray<index_t>>(static_cast<std::size_t>(a.nnz()));
@@ -172,8 +234,8 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
       for (index_t k; (k = back.fetch_sub(1) - 1) >= 0 && !taken[k].exchange(true);) {
         owner[k] = t;
         start[k] = tcol[t]->size();
-        build_rows(a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), where, *tcol[t],
-                   *tval[t], len);
+        build_rows_any(selects, a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), where,
+                       *tcol[t], *tval[t], len);
       }
     }
   }
