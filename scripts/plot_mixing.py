@@ -40,13 +40,21 @@ def read(paths):
 # The runs of one scene across every Pe (session 10: scenes/hybrid_study_lane_start.toml, the
 # lane-keeping start; w/16 at 1e2, 1e3, lanes w/48, w/160, w/768 above) are drawn as one line.
 FINAL = "_s10_"
+# Session 11 re-ran MC alone with more walkers at some Pe (mixing_study_s11_mc_*.csv, given after
+# the s10 CSVs, so their MC rows replace s10's as the reference); drawn on the s10 MC line.
+MORE_MC = "_s11_mc_"
+
+
+def walkers(r):
+    n = int(r["particles_or_cells"])
+    return f"{n / 1e6:g} M" if n >= 1000000 else f"{n // 1000} 000"
 
 
 def label(r):
     if r["method"] == "hybrid" and FINAL in os.path.basename(r["run"]):
         return "hybrid, lane start (s10): w/16 at 1e2-1e3, lanes w/48, w/160, w/768 at 1e4-1e6"
-    if r["method"] == "mc" and FINAL in os.path.basename(r["run"]):
-        return f"mc, 200 000 walkers, grid {r['grid_resolution']}"
+    if r["method"] == "mc" and (FINAL in os.path.basename(r["run"]) or MORE_MC in os.path.basename(r["run"])):
+        return f"mc, grid {r['grid_resolution']}: 200 000 walkers (s10), more at some Pe (s11)"
     if r["method"] == "hybrid" and r["fine"]:
         return f"hybrid graded, w/{r['fine']} to w/{r['particles_per_width']} (grid {r['grid_resolution']})"
     if r["method"] == "hybrid":
@@ -63,6 +71,8 @@ def short(r):
         return f"hybrid{s10} w/{r['fine']} lanes"
     if r["method"] == "hybrid":
         return f"hybrid{s10} w/{r['particles_per_width']}"
+    if r["method"] == "mc" and MORE_MC in os.path.basename(r["run"]):
+        return f"mc s11 grid {r['grid_resolution']}, {walkers(r)} walkers"
     if r["method"] == "mc":
         return f"mc{s10} grid {r['grid_resolution']}"
     return f"{r['method']} grid {r['grid_resolution']}"
