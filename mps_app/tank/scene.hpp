@@ -60,7 +60,7 @@ struct Scene {
   // The K-cycle of the PA-AMG backends (solver.cycle_coefficients): "adaptive" (the inner
   // iterations' coefficients computed at each visit) or "fixed" (once per setup: a linear
   // preconditioner, flow/projection.hpp FlowParams::fixed_cycle_coefficients; docs/tank.md).
-  std::string cycle_coefficients = "adaptive";
+  std::string cycle_coefficients = "fixed";
   // The flow solver's incremental pressure correction (flow/projection.hpp FlowParams::incremental):
   // the plain projection carries half a broadside plate's torque; the incremental one was not steady in the tank (docs/tank.md).
   bool incremental_pressure = false;

@@ -117,7 +117,7 @@ TEST(TankScene, SymmetryPeriodIsThatOfBladesAndBaffles) {
 }
 
 TEST(TankScene, CycleCoefficientsKeyIsReadAndABadValueRefused) {
-  EXPECT_EQ(tank::Scene{}.cycle_coefficients, "adaptive");
+  EXPECT_EQ(tank::Scene{}.cycle_coefficients, "fixed");
   EXPECT_EQ(tank::parse_scene("[solver]\ncycle_coefficients = \"fixed\"\n", "t.toml").cycle_coefficients, "fixed");
   EXPECT_EQ(tank::parse_scene("[solver]\ncycle_coefficients = \"adaptive\"\n", "t.toml").cycle_coefficients,
             "adaptive");
