@@ -99,8 +99,11 @@ void expect_one_pass_galerkin(const pamg::Hierarchy& h) {
     }
     ASSERT_EQ(l.inv_diag.size(), static_cast<std::size_t>(l.a.rows));
     for (index_t i = 0; i < l.a.rows; ++i)
-      for (pamg::offset_t q = l.a.row_ptr[i]; q < l.a.row_ptr[i + 1]; ++q)
-        if (l.a.col[q] == i) ASSERT_EQ(l.inv_diag[i], 1.0 / l.a.val[q]) << "level " << k;
+      for (pamg::offset_t q = l.a.row_ptr[i]; q < l.a.row_ptr[i + 1]; ++q) {
+        if (l.a.col[q] == i) {
+          ASSERT_EQ(l.inv_diag[i], 1.0 / l.a.val[q]) << "level " << k;
+        }
+      }
     ASSERT_EQ(l.val32.size(), l.a.val.size()) << "level " << k;
     for (std::size_t q = 0; q < l.a.val.size(); ++q)
       ASSERT_EQ(l.val32[q], static_cast<float>(l.a.val[q])) << "level " << k;
