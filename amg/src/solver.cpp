@@ -315,17 +315,14 @@ bool Solver::remap(const CsrView& a, std::span<const index_t> old_row) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return false;
   }
-  const auto cycle_start = std::chrono::steady_clock::now();
-  const long long faults_start = detail::page_faults();
-  const double cpu_start = detail::process_cpu_seconds();
+  // The cycle's construction in the remap's profile too (as in a setup's).
+  std::vector<SetupPhase> cycle_phase;
+  detail::PhaseTimer cycle_timer(cycle_phase);
   s.precond =
       std::make_unique<KCycle>(*s.hierarchy, s.resolve_cycle(*s.hierarchy), std::move(parts));
-  s.collect_info();
-  // The cycle's construction in the remap's profile too (as in a setup's).
-  s.info.setup_profile.push_back({"cycle", -1,
-                                  seconds(std::chrono::steady_clock::now() - cycle_start),
-                                  detail::page_faults() - faults_start,
-                                  detail::process_cpu_seconds() - cpu_start});
+  cycle_timer.done("cycle", -1);
+  s.collect_info();  // the hierarchy's profile, then the cycle's
+  s.info.setup_profile.push_back(cycle_phase.front());
   s.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s.print_setup("remap");
   return true;

@@ -166,7 +166,8 @@ void lane_start(std::span<const Lane> lanes, std::span<const double> lane_u,
   // All lanes' heads traced together (one velocity batch per step); a head leaves the batch at
   // x_end, or after a bound of steps (a head caught where the flow stalls).
   std::vector<std::size_t> active(n);
-  std::vector<Vec2g> head(n), trial(n), u1(n), u2(n);
+  // Per step the active heads (h), their velocity (a), the Euler trial point and its velocity (b).
+  std::vector<Vec2g> head(n), h(n), a(n), trial(n), b(n);
   std::vector<long long> k(n, 0);  // the next particle's index on each lane
   for (std::size_t m = 0; m < n; ++m) {
     active[m] = m;
@@ -176,11 +177,10 @@ void lane_start(std::span<const Lane> lanes, std::span<const double> lane_u,
   double t = 0.0;
   for (long long s = 0; s < max_steps && !active.empty(); ++s) {
     const std::size_t na = active.size();
-    std::vector<Vec2g> h(na), a(na), b(na);
     for (std::size_t q = 0; q < na; ++q) h[q] = head[active[q]];
-    vel(h, a);
+    vel(std::span<const Vec2g>(h.data(), na), std::span<Vec2g>(a.data(), na));
     for (std::size_t q = 0; q < na; ++q) trial[q] = h[q] + dt_trace * a[q];
-    vel(std::span<const Vec2g>(trial.data(), na), b);
+    vel(std::span<const Vec2g>(trial.data(), na), std::span<Vec2g>(b.data(), na));
     std::size_t keep = 0;
     for (std::size_t q = 0; q < na; ++q) {
       const std::size_t m = active[q];
