@@ -34,6 +34,9 @@ namespace {
 
 struct SetupProfileOptions {
   std::string matrix, matrix_name, problems = "poisson2d,poisson3d", threads = "1,2", csv, commit;
+  // The solver's Krylov method and aggregation: `auto` resolves them as pamg-solve's --solver
+  // auto does (quality pairing and the line smoother for a symmetric matrix).
+  std::string solver = "bicgstab", aggregation = "auto";
   long long n = 1000000;
   int repeats = 3;
   bool solve = true;
@@ -80,6 +83,7 @@ struct Run {
 int run_setup_profile(const SetupProfileOptions& o) {
   const Machine m = describe_machine(o.commit);
   CsvComments comments = machine_comments("pamg-bench setup-profile", m);
+  comments.push_back({"solver", o.solver + ", aggregation " + o.aggregation});
   comments.push_back({"spmv", "best of 10 fine-level double SpMVs, same process, same round"});
   comments.push_back({"cpu", "cpu_s: process CPU time (all threads) of the phase; "
                              "cpu_spmv_equivalents: cpu_s / the SpMV's best CPU time"});
@@ -105,7 +109,10 @@ int run_setup_profile(const SetupProfileOptions& o) {
         Run run;
         std::tie(run.spmv, run.spmv_cpu) = best_spmv(a.view(), 10);
         const double cpu0 = cpu_now();
-        Solver s(a.view(), Params{});
+        Params params;
+        params.krylov.method = parse_krylov(o.solver);
+        params.hierarchy.aggregation.kind = parse_aggregation(o.aggregation);
+        Solver s(a.view(), params);
         run.setup_cpu = cpu_now() - cpu0;
         run.setup = s.setup_seconds();
         run.phases = s.hierarchy_info().setup_profile;
@@ -216,6 +223,10 @@ void add_setup_profile(CLI::App& app, int& exit_code) {
   sub->add_option("--repeats", o->repeats, "rounds; the fastest setup per thread count is kept")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  sub->add_option("--solver", o->solver, "Krylov method (its setup: auto takes quality pairing)")
+      ->capture_default_str();
+  sub->add_option("--aggregation", o->aggregation, "pairwise, quality or auto")
+      ->capture_default_str();
   sub->add_flag("!--no-solve", o->solve, "skip the one solve per thread count (iterations)");
   sub->add_option("--csv", o->csv, "output CSV")->required();
   sub->add_option("--commit", o->commit, "commit for the CSV header (default: configure time)");

@@ -8,6 +8,7 @@
 #include "matrix_survey.hpp"
 #include "pamg/csr.hpp"
 #include "pamg/error.hpp"
+#include "pamg/huge_vector.hpp"
 #include "parallel.hpp"
 
 #ifdef _OPENMP
@@ -121,7 +122,9 @@ index_t survey_pass(const CsrView& a, bool test_symmetry, double rel_tol,
   auto close = [&](offset_t x, offset_t y) {
     return std::abs(val[x] - val[y]) <= rel_tol * std::max(std::abs(val[x]), std::abs(val[y]));
   };
-  std::vector<offset_t> cursor(test_symmetry ? static_cast<std::size_t>(n) : 0);
+  // Every cursor is set before it is read: no zero fill, and huge pages (an 8 MB std::vector at
+  // 10^6 rows took 1 954 page faults, the solver_checks phase's all).
+  const detail::HugeBuffer<offset_t> cursor(test_symmetry ? static_cast<std::size_t>(n) : 0);
   const CsrRequirements need{};
   index_t first_bad = n;
   double diag_lo = out.diag_lo, diag_hi = out.diag_hi, row_lo = out.row_lo, row_hi = out.row_hi;

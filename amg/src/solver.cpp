@@ -157,8 +157,8 @@ struct Solver::Impl {
       std::fprintf(stderr, "pamg:   level %zu  rows %lld  nnz %lld  memory %.1f MB\n", k,
                    info.levels[k].rows, info.levels[k].nnz, info.levels[k].memory_bytes / 1e6);
     for (const SetupPhase& ph : info.setup_profile)
-      std::fprintf(stderr, "pamg:   %s %-13s level %2d  %.4f s  %lld page faults\n", what,
-                   ph.name.c_str(), ph.level, ph.seconds, ph.page_faults);
+      std::fprintf(stderr, "pamg:   %s %-13s level %2d  %.4f s  CPU %.4f s  %lld page faults\n",
+                   what, ph.name.c_str(), ph.level, ph.seconds, ph.cpu_seconds, ph.page_faults);
   }
 
   // owned: the matrix m views, when the caller handed it over (then no copy is made here).

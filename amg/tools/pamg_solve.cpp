@@ -163,6 +163,7 @@ int run(const Options& o) {
         {"grid_complexity", h.grid_complexity},
         {"memory_bytes", h.memory_bytes},
         {"setup_seconds", report.setup_seconds},
+        {"setup_cpu_seconds", report.setup_cpu_seconds},  // process CPU, all threads
         {"solve_seconds", report.solve_seconds},
         {"iterations", report.iterations},
         {"relative_residual", rel},  // NaN prints as null
