@@ -18,6 +18,7 @@
 # The full size takes long (10^6 rows, 12 suite families at 10^5): run it on a quiet machine.
 #
 #   nice bench/issue12_goals.sh [--quick | --medium] [--out DIR] [--build DIR] [--rounds N]
+#                               [--pause S]
 #                               [--gen EXE --solve EXE --bench EXE]
 #   /usr/bin/python3 scripts/issue12_goals_table.py bench/results/issue12_goals.csv
 set -euo pipefail
@@ -26,6 +27,7 @@ size=full
 out=""
 build="$root/build"
 rounds=""
+pause=""
 gen="" solve="" bench=""
 
 usage() { sed -n '/^#   nice/,/^#   \/usr/p' "${BASH_SOURCE[0]}" | sed 's/^# *//'; }
@@ -36,6 +38,10 @@ while (($#)); do
     --out) out=${2:?--out needs a directory}; shift ;;
     --build) build=${2:?--build needs a directory}; shift ;;
     --rounds) rounds=${2:?--rounds needs a count}; shift ;;
+    # Seconds of pause before each seed run: these VMs hand memory freed in the last ~2 s back
+    # without cost, so a run right after a large process pays less for its memory than one
+    # after a pause (up to 0.5 s of system time at 10^6; docs/solver.md, "Setup, sixth round").
+    --pause) pause=${2:?--pause needs seconds}; shift ;;
     # The executables themselves (CTest passes them), else the build directory's.
     --gen) gen=${2:?--gen needs a path}; shift ;;
     --solve) solve=${2:?--solve needs a path}; shift ;;
@@ -49,11 +55,13 @@ done
 # Sizes: full is the issue's (10^6 seed, 10^5 suite, the documented 2x10^4-particle dam break);
 # quick only checks that every step runs and the summary is written (a smoke test).
 case $size in
-  full) seed_n=1000000 suite_n=100000 dam_n=20000 dam_steps=20 dam_warmup=5 def_rounds=3 ;;
-  medium) seed_n=100000 suite_n=10000 dam_n=5000 dam_steps=10 dam_warmup=5 def_rounds=1 ;;
-  quick) seed_n=3000 suite_n=1500 dam_n=800 dam_steps=2 dam_warmup=2 def_rounds=1 ;;
+  full) seed_n=1000000 suite_n=100000 dam_n=20000 dam_steps=20 dam_warmup=5 def_rounds=3 def_pause=4 ;;
+  medium) seed_n=100000 suite_n=10000 dam_n=5000 dam_steps=10 dam_warmup=5 def_rounds=1 def_pause=4 ;;
+  quick) seed_n=3000 suite_n=1500 dam_n=800 dam_steps=2 dam_warmup=2 def_rounds=1 def_pause=0 ;;
 esac
 rounds=${rounds:-$def_rounds}
+pause=${pause:-$def_pause}
+[[ $pause =~ ^[0-9]+$ ]] || { echo "issue12_goals: --pause must be whole seconds, got '$pause'" >&2; exit 2; }
 [[ $rounds =~ ^[1-9][0-9]*$ ]] || { echo "issue12_goals: --rounds must be a positive integer, got '$rounds'" >&2; exit 2; }
 if [[ -z $out ]]; then
   # The quick run must not overwrite the committed results.
@@ -108,6 +116,7 @@ seed_csv="$out/issue12_seed.csv"
   echo "# commit: $commit"
   echo "# relative_residual: ||b - A x|| / ||b|| recomputed by pamg-solve from x; ok = relative_residual <= tol"
   echo "# cpu_s: the process's user + system seconds (/usr/bin/time): the matrix read and BoomerAMG's MPI start-up included"
+  echo "# pause: $pause s before each run (memory freed by the previous process is not reused for free)"
   echo "round,config,threads,iterations,setup_s,solve_s,total_s,cpu_s,relative_residual,reason,ok,load1"
 } > "$seed_csv"
 
@@ -115,6 +124,7 @@ seed_csv="$out/issue12_seed.csv"
 seed_run() {
   local round=$1 name=$2 t=$3; shift 3
   local json timef rc=0
+  sleep "$pause"  # every process starts on memory the host has taken back, as after a pause
   timef=$(mktemp)
   json=$(with_threads "$t" /usr/bin/time -f "%U %S" -o "$timef" "$solve" --json --threads "$t" \
            --tol "$tol" "$@" "$seed_matrix") || rc=$?
