@@ -117,6 +117,7 @@ std::vector<double> level_bytes(const Hierarchy& h, const KCycle& kc) {
     const KCycle::LevelCount& c = kc.counts()[k];
     out.push_back(static_cast<double>(c.matrix_passes) * matrix_bytes(h.level(k)) +
                   static_cast<double>(c.restricted_passes) * kc.restricted_bytes(k) +
+                  static_cast<double>(c.first_sweep_passes) * kc.first_sweep_bytes(k) +
                   c.vector_bytes);
   }
   return out;
@@ -139,7 +140,8 @@ int run_cycle_cost(const CycleCostOptions& o) {
   fmt::print("stream: copy {:.2f} GB/s, triad {:.2f} GB/s\n", st.copy * 1e-9, st.triad * 1e-9);
   CsvComments comments = machine_comments("pamg-bench cycle-cost", m);
   comments.push_back({"model", "bytes = matrix passes x (nnz (value + 4) + 8 (rows + 1)) + "
-                               "restricted passes x P^T U bytes + vectors (8 per double read or "
+                               "restricted passes x P^T U bytes + first-sweep passes x (entries "
+                               "in the ranges (value + 4) + 16 rows) + vectors (8 per double read or "
                                "written, 4 per index; no write-allocate; coarsest solve excluded)"});
   CsvWriter csv(o.csv, comments,
                 {"problem", "rows", "nnz", "levels", "threads", "path", "stream_copy_GBs",
@@ -158,7 +160,8 @@ int run_cycle_cost(const CycleCostOptions& o) {
         o.levels_csv, comments,
         std::vector<std::string>{"problem", "path", "level", "rows", "nnz", "value_bytes",
                                  "matrix_bytes", "restricted_bytes", "visits", "matrix_passes",
-                                 "restricted_passes", "vector_bytes", "bytes_per_cycle"});
+                                 "restricted_passes", "vector_bytes", "bytes_per_cycle",
+                                 "first_sweep_bytes", "first_sweep_passes"});
   std::vector<std::string> names = split_list(o.problems);
   const std::string file_name = o.matrix_name.empty()
                                     ? std::filesystem::path(o.matrix).stem().string()
@@ -272,7 +275,8 @@ int run_cycle_cost(const CycleCostOptions& o) {
                      std::to_string(l.a.nnz()), l.val32.empty() ? "8" : "4",
                      num(matrix_bytes(l)), num(kc.restricted_bytes(k)), std::to_string(c.visits),
                      std::to_string(c.matrix_passes), std::to_string(c.restricted_passes),
-                     num(c.vector_bytes), num(q.bytes[k])});
+                     num(c.vector_bytes), num(q.bytes[k]), num(kc.first_sweep_bytes(k)),
+                     std::to_string(c.first_sweep_passes)});
         }
     }
     fmt::print("{:>14}: SpMV {:.4f} s ({:.0f} % of triad), fused/unfused cycle {:.3f} (cpu {:.3f}), "

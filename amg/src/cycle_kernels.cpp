@@ -2,12 +2,14 @@
 #include "pamg/cycle_kernels.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 
 #include "large_arrays.hpp"
 #include "pamg/error.hpp"
 #include "parallel.hpp"
+#include "sweep_order.hpp"
 
 namespace pamg {
 
@@ -39,25 +41,20 @@ double RestrictedUpper::bytes() const {
 
 RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
                                  const SmootherBlocks& sb, std::span<const index_t> members_ptr,
-                                 std::span<const index_t> members) {
+                                 std::span<const index_t> members,
+                                 std::span<std::uint32_t> first_ranges) {
   if (members_ptr.empty()) throw Error("restricted_upper: no aggregates");
+  if (!first_ranges.empty() && first_ranges.size() != 2 * static_cast<std::size_t>(a.rows))
+    throw Error("restricted_upper: the first-sweep ranges do not match the matrix");
+  std::uint32_t* ranges = first_ranges.empty() ? nullptr : first_ranges.data();
   if (!val32.empty() && static_cast<offset_t>(val32.size()) != a.nnz())
     throw Error("restricted_upper: the float values do not match the matrix");
-  const index_t n = a.rows, br = sb.block_rows;
+  const index_t n = a.rows;
   const index_t nc = static_cast<index_t>(members_ptr.size()) - 1;
-  // Position of each block in the forward sweep: the colours in turn, the blocks of a colour in
-  // the order of sb.blocks (the order of the sweep on one thread; blocks of one colour are not
-  // coupled, so any order among them gives the same sweep).
-  std::vector<index_t> rank(sb.blocks.size());
-  for (std::size_t q = 0; q < sb.blocks.size(); ++q) rank[sb.blocks[q]] = static_cast<index_t>(q);
+  const detail::SweepOrder order(sb);  // relaxed after row i: order.later(i, j)
+  auto later = [&](index_t i, index_t j) { return order.later(i, j); };
   const offset_t* rp = a.row_ptr.data();
   const index_t* col = a.col.data();
-  // Relaxed after row i: later in i's block, or in a block later in the sweep. Most columns lie
-  // in the row's own block, tested first without a division.
-  auto later = [&](index_t i, index_t j) {
-    const index_t lo = i / br * br;
-    return j >= lo && j - lo < br ? j > i : rank[j / br] > rank[i / br];
-  };
   // With float values the sweep divides by the double a_ii but the unfused residual reads the
   // float one: r_i = (a_ii - a32_ii) x_i - (U x)_i. That diagonal term (a relative 6e-8) is kept
   // as one more entry, so that the fused residual is the unfused one up to the order of the sums.
@@ -76,15 +73,21 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
   for (index_t i = 0; i < n; ++i) {
     // Values read only at the diagonal: the count is a pass over the columns alone (reading
     // both value arrays at every entry made this pass as slow as the copy).
+    // The first sweep's range (first_sweep_ranges) from the same test, when asked for.
     offset_t count = 0;
+    detail::FirstRange range(rp[i]);
     for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
       const index_t j = col[k];
-      if (j == i)
+      if (j == i) {
         count += single && a.val[k] != static_cast<double>(val32[k]) ? 1 : 0;
-      else
-        count += later(i, j) ? 1 : 0;
+      } else if (later(i, j)) {
+        ++count;
+      } else {
+        range.add(k);
+      }
     }
     start[i] = count;
+    if (ranges != nullptr) range.store(ranges, i);
   }
   RestrictedUpper ru;
   ru.rows = nc;

@@ -29,6 +29,8 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
   upper_.resize(levels);
   counts_.resize(levels);
   inner_iterations_.assign(levels, false);
+  first_ranges_.resize(levels);
+  first_range_entries_.assign(levels, 0);
   if (levels > 1 && h.has_coarse_solver() && h.symmetric()) {
     const CsrMatrix& c = h.level(levels - 1).a;
     bool zero_sums = true;
@@ -66,16 +68,30 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
       if (p.pre_smooth == 1 && !blocks_[k].has_lines()) {
         const Level& l = h.level(k);
         // Built by the remap's values pass on these blocks (KCycleParts), or here.
-        if (kept && k < static_cast<int>(parts.upper_built.size()) && parts.upper_built[k])
+        if (kept && k < static_cast<int>(parts.upper_built.size()) && parts.upper_built[k]) {
           upper_[k] = std::move(parts.upper[k]);
-        else
-          upper_[k] = restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members);
+        } else {  // with the first sweep's ranges from the same pass
+          first_ranges_[k].resize(2 * static_cast<std::size_t>(l.a.rows));
+          upper_[k] = restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members,
+                                       first_ranges_[k]);
+        }
       } else if (p.pre_smooth == 1) {  // lines: fused where they run in the rows' order
         const Level& l = h.level(k);
         upper_[k] =
             detail::line_restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members);
       }
     }
+  }
+  // The first sweep's ranges where the restricted upper part did not bring them (lines have
+  // none: their sweep solves each line whole).
+  for (int k = 0; k < levels; ++k) {
+    if (p.pre_smooth == 0 || (k + 1 == levels && h.has_coarse_solver()) || blocks_[k].has_lines())
+      continue;
+    if (first_ranges_[k].empty()) first_ranges_[k] = first_sweep_ranges(h.level(k).a.view(), blocks_[k]);
+    const std::uint32_t* fr = first_ranges_[k].data();
+    offset_t entries = 0;
+    for (std::size_t i = 0; i < first_ranges_[k].size(); i += 2) entries += fr[i + 1] - fr[i];
+    first_range_entries_[k] = entries;
   }
   fixed_.assign(levels, {});
   if (p.fixed_coefficients) train();
@@ -146,6 +162,19 @@ void KCycle::reset_counts() { counts_.assign(counts_.size(), LevelCount{}); }
 
 double KCycle::restricted_bytes(int k) const { return upper_[k].bytes(); }
 
+double KCycle::first_sweep_bytes(int k) const {
+  if (first_ranges_[k].empty()) return 0;
+  const Level& l = h_.level(k);
+  const double vb = l.val32.empty() ? sizeof(double) : sizeof(float);
+  return static_cast<double>(first_range_entries_[k]) * (vb + sizeof(index_t)) +
+         static_cast<double>(l.a.rows) * (sizeof(offset_t) + 2 * sizeof(std::uint32_t));
+}
+
+double KCycle::memory_bytes(int k) const {
+  return restricted_bytes(k) +
+         static_cast<double>(first_ranges_[k].size() * sizeof(std::uint32_t));
+}
+
 void KCycle::apply(std::span<const double> r, std::span<double> z) {
   if (r.size() != static_cast<std::size_t>(h_.level(0).a.rows) || z.size() != r.size())
     throw Error("K-cycle: vector size does not match the matrix");
@@ -169,10 +198,17 @@ void product(const CsrView& a, const V* val, const double* b, std::span<const do
 }
 }  // namespace
 
-void KCycle::smooth(int k, bool forward, std::span<const double> b, std::span<double> x) {
+void KCycle::smooth(int k, bool forward, std::span<const double> b, std::span<double> x,
+                    bool from_zero) {
   const Level& l = h_.level(k);
-  ++counts_[k].matrix_passes;
   counts_[k].vector_bytes += 32.0 * static_cast<double>(x.size());  // b, 1/a_ii, x in and out
+  if (from_zero && fused_ && !first_ranges_[k].empty()) {
+    ++counts_[k].first_sweep_passes;
+    gauss_seidel_forward_from_zero(l.a.view(), l.val32, l.inv_diag, b, x, blocks_[k],
+                                   first_ranges_[k]);
+    return;
+  }
+  ++counts_[k].matrix_passes;
   if (l.val32.empty()) {
     if (forward)
       gauss_seidel_forward(l.a.view(), l.inv_diag, b, x, blocks_[k]);
@@ -231,11 +267,11 @@ void KCycle::cycle(int k, std::span<const double> r, std::span<double> x) {
   fill(x, 0.0);
   counts_[k].vector_bytes += 8.0 * static_cast<double>(x.size());
   if (k == last) {  // a single level that could not be coarsened: symmetric Gauss-Seidel
-    smooth(k, true, r, x);
+    smooth(k, true, r, x, true);
     smooth(k, false, r, x);
     return;
   }
-  for (int s = 0; s < p_.pre_smooth; ++s) smooth(k, true, r, x);
+  for (int s = 0; s < p_.pre_smooth; ++s) smooth(k, true, r, x, s == 0);
   restrict_residual(k, r, x);
   const Correction e = coarse_correction(k, w.rc, w.ec);
   prolongate(k, e, x);

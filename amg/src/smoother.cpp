@@ -1,5 +1,6 @@
 // Multicolour block Gauss-Seidel (see kcycle.hpp).
 #include <algorithm>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -7,6 +8,7 @@
 #include "pamg/error.hpp"
 #include "pamg/kcycle.hpp"
 #include "parallel.hpp"
+#include "sweep_order.hpp"
 
 namespace pamg {
 
@@ -74,9 +76,14 @@ namespace {
 
 // V: the type the matrix values are read in (double, or float for the single-precision
 // cycle); the sums and x stay in double.
-template <bool Forward, class V>
+// FromZero: the first forward sweep from x = 0, reading only each row's range of entries whose
+// columns hold a value by then (first_sweep_ranges); the entries left out multiply zeros, and
+// subtracting a zero product leaves the sum bitwise as it was.
+template <bool Forward, bool FromZero, class V>
 void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
-           std::span<const double> b, std::span<double> x, const SmootherBlocks& sb) {
+           std::span<const double> b, std::span<double> x, const SmootherBlocks& sb,
+           const std::uint32_t* ranges = nullptr) {
+  static_assert(Forward || !FromZero);
   if (sb.has_lines()) {
     detail::line_sweep(a, val, b, x, sb, Forward);
     return;
@@ -88,7 +95,12 @@ void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
   // x_i += (b_i - sum_j a_ij x_j) / a_ii, with x_i itself still the old value in the sum.
   auto relax = [&](index_t i) {
     double s = b[i];
-    for (offset_t k = rp[i]; k < rp[i + 1]; ++k) s -= static_cast<double>(val[k]) * xp[col[k]];
+    offset_t first = rp[i], end = rp[i + 1];
+    if constexpr (FromZero) {
+      end = first + ranges[2 * static_cast<std::size_t>(i) + 1];
+      first += ranges[2 * static_cast<std::size_t>(i)];
+    }
+    for (offset_t k = first; k < end; ++k) s -= static_cast<double>(val[k]) * xp[col[k]];
     xp[i] += s * inv_diag[i];
   };
   // Rows of one block depend on each other through x, so a sweep over one block runs at the
@@ -141,25 +153,56 @@ void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
 void gauss_seidel_forward(const CsrView& a, std::span<const double> inv_diag,
                           std::span<const double> b, std::span<double> x,
                           const SmootherBlocks& blocks) {
-  sweep<true>(a, a.val.data(), inv_diag, b, x, blocks);
+  sweep<true, false>(a, a.val.data(), inv_diag, b, x, blocks);
 }
 
 void gauss_seidel_backward(const CsrView& a, std::span<const double> inv_diag,
                            std::span<const double> b, std::span<double> x,
                            const SmootherBlocks& blocks) {
-  sweep<false>(a, a.val.data(), inv_diag, b, x, blocks);
+  sweep<false, false>(a, a.val.data(), inv_diag, b, x, blocks);
 }
 
 void gauss_seidel_forward(const CsrView& a, std::span<const float> val32,
                           std::span<const double> inv_diag, std::span<const double> b,
                           std::span<double> x, const SmootherBlocks& blocks) {
-  sweep<true>(a, val32.data(), inv_diag, b, x, blocks);
+  sweep<true, false>(a, val32.data(), inv_diag, b, x, blocks);
 }
 
 void gauss_seidel_backward(const CsrView& a, std::span<const float> val32,
                            std::span<const double> inv_diag, std::span<const double> b,
                            std::span<double> x, const SmootherBlocks& blocks) {
-  sweep<false>(a, val32.data(), inv_diag, b, x, blocks);
+  sweep<false, false>(a, val32.data(), inv_diag, b, x, blocks);
+}
+
+detail::HugeVector<std::uint32_t> first_sweep_ranges(const CsrView& a, const SmootherBlocks& sb) {
+  detail::HugeVector<std::uint32_t> out;
+  if (sb.has_lines() || sb.block_rows < 1) return out;
+  const detail::SweepOrder order(sb);
+  const offset_t* rp = a.row_ptr.data();
+  const index_t* col = a.col.data();
+  out.resize(2 * static_cast<std::size_t>(a.rows));
+  std::uint32_t* r = out.data();
+#pragma omp parallel for schedule(static) if (a.rows > detail::kParallelRows)
+  for (index_t i = 0; i < a.rows; ++i) {
+    // The diagonal multiplies x_i = 0: left out like the later entries.
+    detail::FirstRange range(rp[i]);
+    for (offset_t k = rp[i]; k < rp[i + 1]; ++k)
+      if (col[k] != i && !order.later(i, col[k])) range.add(k);
+    range.store(r, i);
+  }
+  return out;
+}
+
+void gauss_seidel_forward_from_zero(const CsrView& a, std::span<const float> val32,
+                                    std::span<const double> inv_diag, std::span<const double> b,
+                                    std::span<double> x, const SmootherBlocks& blocks,
+                                    std::span<const std::uint32_t> ranges) {
+  if (ranges.size() != 2 * static_cast<std::size_t>(a.rows))
+    throw Error("gauss_seidel_forward_from_zero: the row ranges do not match the matrix");
+  if (val32.empty())
+    sweep<true, true>(a, a.val.data(), inv_diag, b, x, blocks, ranges.data());
+  else
+    sweep<true, true>(a, val32.data(), inv_diag, b, x, blocks, ranges.data());
 }
 
 }  // namespace pamg

@@ -65,7 +65,7 @@ struct Solver::Impl {
     auto* cycle = dynamic_cast<KCycle*>(precond.get());
     if (cycle == nullptr) return;
     for (int k = 0; k + 1 < hierarchy->num_levels(); ++k) {
-      const auto bytes = static_cast<std::size_t>(cycle->restricted_bytes(k));
+      const auto bytes = static_cast<std::size_t>(cycle->memory_bytes(k));
       info.levels[k].memory_bytes += bytes;
       info.memory_bytes += bytes;
     }

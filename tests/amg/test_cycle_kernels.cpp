@@ -297,7 +297,8 @@ TEST(CycleKernels, SolveIterationsAreThoseOfTheUnfusedCycle) {
         pamg::krylov_solve(c.a.view(), cycle, b, x, kp, rep);
         EXPECT_TRUE(rep.converged) << c.name;
         iterations[fused] = rep.iterations;
-        fine_passes[fused] = cycle.counts()[0].matrix_passes;
+        fine_passes[fused] = cycle.counts()[0].matrix_passes + cycle.counts()[0].first_sweep_passes;
+        EXPECT_EQ(cycle.counts()[0].first_sweep_passes, fused ? cycle.counts()[0].visits : 0);
         EXPECT_EQ(cycle.counts()[0].restricted_passes, fused ? cycle.counts()[0].visits : 0);
       }
       EXPECT_EQ(iterations[1], iterations[0]) << c.name << " " << pamg::to_string(method);

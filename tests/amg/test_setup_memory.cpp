@@ -12,10 +12,11 @@
 
 namespace {
 
-// Bytes of the restricted upper parts of a cycle built the way the solver builds its own.
+// Bytes of the restricted upper parts and the first-sweep ranges of a cycle built the way the
+// solver builds its own.
 std::size_t restricted_bytes(const pamg::KCycle& cycle, int levels) {
   std::size_t bytes = 0;
-  for (int k = 0; k + 1 < levels; ++k) bytes += static_cast<std::size_t>(cycle.restricted_bytes(k));
+  for (int k = 0; k + 1 < levels; ++k) bytes += static_cast<std::size_t>(cycle.memory_bytes(k));
   return bytes;
 }
 
@@ -35,7 +36,7 @@ TEST(SetupMemory, SolverCountsTheCyclesRestrictedParts) {
   EXPECT_EQ(info.memory_bytes, h.info().memory_bytes + upper);
   ASSERT_EQ(info.levels.size(), h.info().levels.size());
   EXPECT_EQ(info.levels[0].memory_bytes,
-            h.info().levels[0].memory_bytes + static_cast<std::size_t>(cycle.restricted_bytes(0)));
+            h.info().levels[0].memory_bytes + static_cast<std::size_t>(cycle.memory_bytes(0)));
   // The coarsest level has no restricted part: its count is the hierarchy's.
   EXPECT_EQ(info.levels.back().memory_bytes, h.info().levels.back().memory_bytes);
 
@@ -46,13 +47,20 @@ TEST(SetupMemory, SolverCountsTheCyclesRestrictedParts) {
 
 TEST(SetupMemory, TwoPreSweepsBuildNoRestrictedParts) {
   // The fused residual needs one pre-smoothing sweep; with two, the cycle builds no P^T U and
-  // the solver's count is the hierarchy's.
+  // the solver's count is the hierarchy's and the first sweep's ranges (8 bytes a row).
   const pamg::CsrMatrix a = pamg::gallery::poisson2d(200, 200);
   pamg::Params p;
   p.cycle.pre_smooth = 2;
   pamg::Hierarchy h(a.view(), p.hierarchy);
+  pamg::KCycle cycle(h, p.cycle);
+  std::size_t ranges = 0;
+  for (int k = 0; k + 1 < h.num_levels(); ++k) {
+    EXPECT_EQ(cycle.restricted_bytes(k), 0.0);
+    EXPECT_EQ(cycle.memory_bytes(k), 8.0 * h.level(k).a.rows);
+    ranges += 8 * static_cast<std::size_t>(h.level(k).a.rows);
+  }
   pamg::Solver s(a.view(), p);
-  EXPECT_EQ(s.hierarchy_info().memory_bytes, h.info().memory_bytes);
+  EXPECT_EQ(s.hierarchy_info().memory_bytes, h.info().memory_bytes + ranges);
 }
 
 }  // namespace

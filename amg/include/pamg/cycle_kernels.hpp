@@ -3,6 +3,7 @@
 // by one. Public so that tests can hold each against the sequence it replaces
 // (tests/amg/test_cycle_kernels.cpp); docs/solver.md, "Cost of one K-cycle", has the measurements.
 #include <cstddef>
+#include <cstdint>
 #include <initializer_list>
 #include <span>
 #include <vector>
@@ -36,9 +37,12 @@ struct RestrictedUpper {
 };
 // val32: the level's values in single precision (the sweeps read them), or empty (double).
 // members_ptr/members: the aggregates' fine rows (Level::members_ptr, Level::members).
+// first_ranges (2 a.rows entries, or empty): also writes first_sweep_ranges(a, sb) there, from
+// the same pass over the columns.
 RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
                                  const SmootherBlocks& sb, std::span<const index_t> members_ptr,
-                                 std::span<const index_t> members);
+                                 std::span<const index_t> members,
+                                 std::span<std::uint32_t> first_ranges = {});
 // The parts of a K-cycle that follow the levels' patterns, handed from one cycle to the next
 // across a remap (KCycle::release_parts, Hierarchy::remap, KCycle's constructor): a time step
 // changes the fine pattern a little, so the colouring of the smoother's blocks mostly still

@@ -2,6 +2,7 @@
 // The K-cycle preconditioner (Notay & Vassilevski 2008, NLAA 15): Gauss-Seidel smoothing
 // (forward before, backward after) and a coarse correction accelerated by up to two inner
 // FCG/GCR iterations, the second only when the first leaves ||r_1|| > t ||r_0||.
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -65,6 +66,18 @@ void gauss_seidel_backward(const CsrView& a, std::span<const float> val32,
                            std::span<const double> inv_diag, std::span<const double> b,
                            std::span<double> x, const SmootherBlocks& blocks);
 
+// The first forward sweep of a cycle starts from x = 0: a row's sum then needs only its entries
+// whose columns the sweep relaxes before the row (the rest multiply zeros). Per row i, the range
+// [rp_i + ranges[2i], rp_i + ranges[2i+1]) of its entries holding all of those (with the
+// columns in order, about half of the row); empty for blocks with lines (not used there).
+detail::HugeVector<std::uint32_t> first_sweep_ranges(const CsrView& a, const SmootherBlocks& sb);
+// The forward sweep from x = 0 (x must be zero on entry) reading only those ranges: bitwise
+// gauss_seidel_forward from zero. val32 empty: a's double values.
+void gauss_seidel_forward_from_zero(const CsrView& a, std::span<const float> val32,
+                                    std::span<const double> inv_diag, std::span<const double> b,
+                                    std::span<double> x, const SmootherBlocks& blocks,
+                                    std::span<const std::uint32_t> ranges);
+
 struct RestrictedUpper;  // cycle_kernels.hpp
 struct KCycleParts;      // cycle_kernels.hpp
 
@@ -105,12 +118,19 @@ class KCycle final : public Preconditioner {
     long long visits = 0;             // cycles entered at this level
     long long matrix_passes = 0;      // sweeps, residuals and products over the level's matrix
     long long restricted_passes = 0;  // products with the level's restricted upper part
+    long long first_sweep_passes = 0;  // forward sweeps from zero on the first-sweep ranges
     double vector_bytes = 0;
   };
   const std::vector<LevelCount>& counts() const { return counts_; }
   void reset_counts();
   // One pass over level k's restricted upper part (0 when it has none).
   double restricted_bytes(int k) const;
+  // One forward sweep from zero on level k's first-sweep ranges: the entries in the ranges
+  // (values, columns), the row pointers and the ranges (0 when the level has none).
+  double first_sweep_bytes(int k) const;
+  // What the cycle stores beside the hierarchy at level k: the restricted upper part and the
+  // first-sweep ranges.
+  double memory_bytes(int k) const;
 
  private:
   struct Work {
@@ -129,7 +149,9 @@ class KCycle final : public Preconditioner {
   };
   void cycle(int k, std::span<const double> r, std::span<double> x);
   // The level's sweeps, residual and product, in single precision where the level has val32.
-  void smooth(int k, bool forward, std::span<const double> b, std::span<double> x);
+  // from_zero: x is zero on entry (the first forward sweep of a visit).
+  void smooth(int k, bool forward, std::span<const double> b, std::span<double> x,
+              bool from_zero = false);
   void level_residual(int k, std::span<const double> b, std::span<const double> x,
                       std::span<double> r) const;
   void level_spmv(int k, std::span<const double> x, std::span<double> y) const;
@@ -158,6 +180,10 @@ class KCycle final : public Preconditioner {
   std::vector<bool> inner_iterations_;  // per level: accelerate the correction from level k+1
   std::vector<SmootherBlocks> blocks_;  // per level
   std::vector<RestrictedUpper> upper_;  // per level with a next one, when pre_smooth == 1
+  // Per level without lines, first_sweep_ranges() for the first forward sweep of each visit
+  // (fused path only), and the entries they hold.
+  std::vector<detail::HugeVector<std::uint32_t>> first_ranges_;
+  std::vector<offset_t> first_range_entries_;
   std::vector<LevelCount> counts_;
   std::vector<FixedCorrection> fixed_;  // per level, with CycleParams::fixed_coefficients
   bool training_ = false;
