@@ -201,11 +201,19 @@ int run_cycle_cost(const CycleCostOptions& o) {
     }
     const double spmv_bytes = static_cast<double>(a.nnz()) * (sizeof(double) + sizeof(index_t)) +
                               static_cast<double>(n + 1) * sizeof(offset_t) + 16.0 * n;
-    // One application per path, alternating, on the residual of a random x.
-    PathResult res[2];  // 0 unfused, 1 fused
+    // One application per path, alternating, on the residual of a random x. Paths: 0 unfused,
+    // 1 fused, 2 fused with the first sweep over whole rows (the fused cycle of session 9,
+    // before the first-sweep ranges).
+    constexpr int kPaths = 3;
+    const char* path_names[kPaths] = {"unfused", "fused", "fused-full-first-sweep"};
+    auto set_path = [&](int p) {
+      kc.set_fused(p != 0);
+      kc.set_first_sweep_ranges(p != 2);
+    };
+    PathResult res[kPaths];
     for (int r = 0; r < o.repeats; ++r)
-      for (int p = 0; p < 2; ++p) {
-        kc.set_fused(p == 1);
+      for (int p = 0; p < kPaths; ++p) {
+        set_path(p);
         kc.reset_counts();
         t0 = Clock::now();
         const double c0 = cpu_now();
@@ -219,8 +227,8 @@ int run_cycle_cost(const CycleCostOptions& o) {
     // application. The iteration's own vector work: 144 bytes per row (its 18 vector streams
     // beside the two products; krylov.cpp fuses two inner products into them, on both paths).
     for (int r = 0; r < o.solve_repeats; ++r)
-      for (int p = 0; p < 2; ++p) {
-        kc.set_fused(p == 1);
+      for (int p = 0; p < kPaths; ++p) {
+        set_path(p);
         kc.reset_counts();
         std::vector<double> b(n, 1.0), xs(n, 0.0);
         SolveReport rep;
@@ -237,15 +245,15 @@ int run_cycle_cost(const CycleCostOptions& o) {
         const double applications = static_cast<double>(kc.counts()[0].visits);
         q.iteration_bytes = 2.0 * all / std::max(applications, 1.0) + 2.0 * spmv_bytes + 144.0 * n;
       }
-    for (int p = 0; p < 2; ++p) {
+    for (int p = 0; p < kPaths; ++p) {
       PathResult& q = res[p];
       q.iteration_s = q.solve_s / std::max(q.iterations, 1);
       q.cycle_bytes = 0;
       for (double v : q.bytes) q.cycle_bytes += v;
     }
-    for (int p = 0; p < 2; ++p) {
+    for (int p = 0; p < kPaths; ++p) {
       const PathResult& q = res[p];
-      const std::string path = p == 1 ? "fused" : "unfused";
+      const std::string path = path_names[p];
       csv.row({name, std::to_string(a.rows), std::to_string(a.nnz()),
                std::to_string(h.num_levels()), std::to_string(threads), path,
                num(st.copy * 1e-9), num(st.triad * 1e-9), num(spmv_s), num(spmv_bytes),
@@ -256,7 +264,7 @@ int run_cycle_cost(const CycleCostOptions& o) {
                num(q.residual), num(q.iteration_s), num(q.iteration_bytes),
                num(q.iteration_bytes / q.iteration_s / st.triad), num(q.iteration_s / spmv_s),
                num(q.solve_s), num(res[0].cycle_s / q.cycle_s),
-               num(res[0].iteration_s / q.iteration_s), num(p == 1 ? build_s : build_plain_s),
+               num(res[0].iteration_s / q.iteration_s), num(p != 0 ? build_s : build_plain_s),
                num(build_plain_s), num(restricted * 1e-6), num(st.triad_cpu * 1e-9),
                num(spmv_cpu), num(q.cycle_cpu), num(q.cycle_cpu / spmv_cpu),
                num(q.solve_cpu / std::max(q.iterations, 1)),
@@ -280,11 +288,13 @@ int run_cycle_cost(const CycleCostOptions& o) {
         }
     }
     fmt::print("{:>14}: SpMV {:.4f} s ({:.0f} % of triad), fused/unfused cycle {:.3f} (cpu {:.3f}), "
-               "iteration {:.3f} (cpu {:.3f}); cycle build {:.1f} SpMV ({:.1f} without P^T U), "
+               "iteration {:.3f} (cpu {:.3f}); fused/full-first-sweep cycle cpu {:.3f}, "
+               "iteration cpu {:.3f}; cycle build {:.1f} SpMV ({:.1f} without P^T U), "
                "P^T U {:.1f} MB\n",
                name, spmv_s, 100 * spmv_bytes / spmv_s / st.triad,
                res[1].cycle_s / res[0].cycle_s, res[1].cycle_cpu / res[0].cycle_cpu,
                res[1].iteration_s / res[0].iteration_s, res[1].solve_cpu / res[0].solve_cpu,
+               res[1].cycle_cpu / res[2].cycle_cpu, res[1].solve_cpu / res[2].solve_cpu,
                build_s / spmv_s, build_plain_s / spmv_s, restricted * 1e-6);
     std::fflush(stdout);
   }

@@ -202,7 +202,7 @@ void KCycle::smooth(int k, bool forward, std::span<const double> b, std::span<do
                     bool from_zero) {
   const Level& l = h_.level(k);
   counts_[k].vector_bytes += 32.0 * static_cast<double>(x.size());  // b, 1/a_ii, x in and out
-  if (from_zero && fused_ && !first_ranges_[k].empty()) {
+  if (from_zero && fused_ && first_sweep_ranges_on_ && !first_ranges_[k].empty()) {
     ++counts_[k].first_sweep_passes;
     gauss_seidel_forward_from_zero(l.a.view(), l.val32, l.inv_diag, b, x, blocks_[k],
                                    first_ranges_[k]);

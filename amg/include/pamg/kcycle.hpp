@@ -108,6 +108,10 @@ class KCycle final : public Preconditioner {
   // The two agree to rounding (the restricted residual is summed in another order).
   void set_fused(bool on) { fused_ = on; }
   bool fused() const { return fused_; }
+  // The fused path's first forward sweep of each visit on its row ranges (first_sweep_ranges:
+  // bitwise the full sweep); off, over whole rows, as before them (kept to measure against in
+  // pamg-bench cycle-cost).
+  void set_first_sweep_ranges(bool on) { first_sweep_ranges_on_ = on; }
 
   // What the cycle did per level since construction or reset_counts(): the passes over the
   // level's matrix and the vector traffic of its loops by a model (each vector or index entry
@@ -176,6 +180,7 @@ class KCycle final : public Preconditioner {
   CycleParams p_;
   bool use_fcg_ = true;
   bool fused_ = true;
+  bool first_sweep_ranges_on_ = true;
   std::vector<Work> work_;
   std::vector<bool> inner_iterations_;  // per level: accelerate the correction from level k+1
   std::vector<SmootherBlocks> blocks_;  // per level
