@@ -59,12 +59,13 @@ struct Solver::Impl {
   }
 
   // The hierarchy's info and what the cycle built on it: the restricted upper parts (P^T U)
-  // of the fused residual, a fifth to a half of the level matrices' bytes (docs/solver.md).
+  // of the fused residual, a fifth to a half of the level matrices' bytes (docs/solver.md),
+  // and the first sweep's row ranges (8 bytes a row).
   void collect_info() {
     info = hierarchy->info();
     auto* cycle = dynamic_cast<KCycle*>(precond.get());
     if (cycle == nullptr) return;
-    for (int k = 0; k + 1 < hierarchy->num_levels(); ++k) {
+    for (int k = 0; k < hierarchy->num_levels(); ++k) {  // a single level has its sweep ranges
       const auto bytes = static_cast<std::size_t>(cycle->memory_bytes(k));
       info.levels[k].memory_bytes += bytes;
       info.memory_bytes += bytes;
