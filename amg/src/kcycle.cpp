@@ -29,6 +29,8 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
   upper_.resize(levels);
   counts_.resize(levels);
   inner_iterations_.assign(levels, false);
+  first_ranges_.resize(levels);
+  first_range_entries_.assign(levels, 0);
   if (levels > 1 && h.has_coarse_solver() && h.symmetric()) {
     const CsrMatrix& c = h.level(levels - 1).a;
     bool zero_sums = true;
@@ -66,10 +68,13 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
       if (p.pre_smooth == 1 && !blocks_[k].has_lines()) {
         const Level& l = h.level(k);
         // Built by the remap's values pass on these blocks (KCycleParts), or here.
-        if (kept && k < static_cast<int>(parts.upper_built.size()) && parts.upper_built[k])
+        if (kept && k < static_cast<int>(parts.upper_built.size()) && parts.upper_built[k]) {
           upper_[k] = std::move(parts.upper[k]);
-        else
-          upper_[k] = restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members);
+        } else {  // with the first sweep's ranges from the same pass
+          first_ranges_[k].resize(2 * static_cast<std::size_t>(l.a.rows));
+          upper_[k] = restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members,
+                                       first_ranges_[k]);
+        }
       } else if (p.pre_smooth == 1) {  // lines: fused where they run in the rows' order
         const Level& l = h.level(k);
         upper_[k] =
@@ -77,59 +82,19 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
       }
     }
   }
+  // The first sweep's ranges where the restricted upper part did not bring them (lines have
+  // none: their sweep solves each line whole).
+  for (int k = 0; k < levels; ++k) {
+    if (p.pre_smooth == 0 || (k + 1 == levels && h.has_coarse_solver()) || blocks_[k].has_lines())
+      continue;
+    if (first_ranges_[k].empty()) first_ranges_[k] = first_sweep_ranges(h.level(k).a.view(), blocks_[k]);
+    const std::uint32_t* fr = first_ranges_[k].data();
+    offset_t entries = 0;
+    for (std::size_t i = 0; i < first_ranges_[k].size(); i += 2) entries += fr[i + 1] - fr[i];
+    first_range_entries_[k] = entries;
+  }
   fixed_.assign(levels, {});
   if (p.fixed_coefficients) train();
-}
-
-// The coefficients that the adaptive cycle finds depend on its input: a smooth one (b = 1, the
-// first residual of many solves) asks for large over-corrections that amplify rough inputs
-// (trained on b = 1, BiCGSTAB diverged on anisotropic diffusion at 4 * 10^5 rows). A
-// pseudo-random vector has every part of the spectrum; the same at any thread count.
-void KCycle::train() {
-  const std::size_t n = h_.level(0).a.rows;
-  detail::HugeVector<double> t(n), z(n);
-  std::uint64_t s = 0x9E3779B97F4A7C15ULL;
-  for (double& v : t) {
-    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-    v = static_cast<double>(s >> 11) * 0x1.0p-53 - 0.5;
-  }
-  training_ = true;
-  cycle(0, t, z);
-  training_ = false;
-  reset_counts();  // the counts describe the applications, not the training
-}
-
-// Keeps the first correction chosen at level k while training. Two steps give
-// ec = p(B A) B rc with p(l) = (c1 + c2) - c2 a1 l, which must stay positive on the spectrum
-// of B A, (0, 1] for a convergent cycle: else (or for a non-finite coefficient) one step.
-KCycle::Correction KCycle::record(int k, const Correction& e, double a1, int steps) {
-  if (!training_ || fixed_[k].steps != 0) return e;
-  FixedCorrection& f = fixed_[k];
-  const double sum = e.c1 + e.c2;
-  if (steps == 2 && std::isfinite(sum) && std::isfinite(a1) && sum > 0 && sum - e.c2 * a1 > 0) {
-    f = {2, a1, e.c1, e.c2};
-  } else {
-    f.steps = 1;
-    f.a1 = std::isfinite(a1) && a1 > 0 ? a1 : 1.0;
-  }
-  return e;
-}
-
-// The trained correction: v = B rc, and for two steps d = B (rc - a1 A v); no inner products.
-KCycle::Correction KCycle::fixed_correction(int k, std::span<const double> rc) {
-  const int c = k + 1;
-  Work& w = work_[k];
-  const FixedCorrection& f = fixed_[k];
-  cycle(c, rc, w.v);
-  if (f.steps < 2) return {f.a1, w.v, 0.0, {}};
-  LevelCount& cnt = counts_[c];
-  ++cnt.matrix_passes;
-  level_spmv(c, w.v, w.w);
-  const std::span<double> r1 = w.q;
-  for (std::size_t i = 0; i < r1.size(); ++i) r1[i] = rc[i] - f.a1 * w.w[i];
-  cnt.vector_bytes += 40.0 * static_cast<double>(rc.size());  // v, w; rc, w, r1
-  cycle(c, r1, w.d);
-  return {f.c1, w.v, f.c2, w.d};
 }
 
 KCycle::~KCycle() = default;
@@ -145,6 +110,19 @@ KCycleParts KCycle::release_parts() {
 void KCycle::reset_counts() { counts_.assign(counts_.size(), LevelCount{}); }
 
 double KCycle::restricted_bytes(int k) const { return upper_[k].bytes(); }
+
+double KCycle::first_sweep_bytes(int k) const {
+  if (first_ranges_[k].empty()) return 0;
+  const Level& l = h_.level(k);
+  const double vb = l.val32.empty() ? sizeof(double) : sizeof(float);
+  return static_cast<double>(first_range_entries_[k]) * (vb + sizeof(index_t)) +
+         static_cast<double>(l.a.rows) * (sizeof(offset_t) + 2 * sizeof(std::uint32_t));
+}
+
+double KCycle::memory_bytes(int k) const {
+  return restricted_bytes(k) +
+         static_cast<double>(first_ranges_[k].size() * sizeof(std::uint32_t));
+}
 
 void KCycle::apply(std::span<const double> r, std::span<double> z) {
   if (r.size() != static_cast<std::size_t>(h_.level(0).a.rows) || z.size() != r.size())
@@ -169,10 +147,17 @@ void product(const CsrView& a, const V* val, const double* b, std::span<const do
 }
 }  // namespace
 
-void KCycle::smooth(int k, bool forward, std::span<const double> b, std::span<double> x) {
+void KCycle::smooth(int k, bool forward, std::span<const double> b, std::span<double> x,
+                    bool from_zero) {
   const Level& l = h_.level(k);
-  ++counts_[k].matrix_passes;
   counts_[k].vector_bytes += 32.0 * static_cast<double>(x.size());  // b, 1/a_ii, x in and out
+  if (from_zero && fused_ && first_sweep_ranges_on_ && !first_ranges_[k].empty()) {
+    ++counts_[k].first_sweep_passes;
+    gauss_seidel_forward_from_zero(l.a.view(), l.val32, l.inv_diag, b, x, blocks_[k],
+                                   first_ranges_[k]);
+    return;
+  }
+  ++counts_[k].matrix_passes;
   if (l.val32.empty()) {
     if (forward)
       gauss_seidel_forward(l.a.view(), l.inv_diag, b, x, blocks_[k]);
@@ -231,11 +216,11 @@ void KCycle::cycle(int k, std::span<const double> r, std::span<double> x) {
   fill(x, 0.0);
   counts_[k].vector_bytes += 8.0 * static_cast<double>(x.size());
   if (k == last) {  // a single level that could not be coarsened: symmetric Gauss-Seidel
-    smooth(k, true, r, x);
+    smooth(k, true, r, x, true);
     smooth(k, false, r, x);
     return;
   }
-  for (int s = 0; s < p_.pre_smooth; ++s) smooth(k, true, r, x);
+  for (int s = 0; s < p_.pre_smooth; ++s) smooth(k, true, r, x, s == 0);
   restrict_residual(k, r, x);
   const Correction e = coarse_correction(k, w.rc, w.ec);
   prolongate(k, e, x);
