@@ -22,4 +22,13 @@ template <int D>
 FrozenStepInfo frozen_step(FlowSolver<D>& solver, const std::vector<Vec<D>>& layout,
                            const std::vector<std::uint8_t>& prescribed = {});
 
+// The frozen march's state, for a fixed-point solve of it (flow/anderson.hpp): the step reads
+// u^n (the viscous predictor's start) and p^n (its gradient enters the incremental predictor),
+// so both, as D velocity components and the pressure per particle.
+template <int D>
+std::vector<double> frozen_state(const FlowSolver<D>& solver);
+// The solver set to state s (frozen_state's layout) with its particles at `layout`.
+template <int D>
+void set_frozen_state(FlowSolver<D>& solver, const std::vector<Vec<D>>& layout, const std::vector<double>& s);
+
 }  // namespace pamg::mps::flow

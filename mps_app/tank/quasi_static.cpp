@@ -13,6 +13,7 @@
 
 #include "common/resources.hpp"
 #include "common/run_script.hpp"
+#include "flow/anderson.hpp"
 #include "flow/frozen.hpp"
 #include "flow/memory.hpp"
 #include "pamg/error.hpp"
@@ -43,7 +44,10 @@ struct AngleResult {
   Torque tank;
   std::vector<ControlTorque> control;
   double seconds = 0.0;
+  double residual = 0.0;  // weighted |step(s) - s| of the last step over the first step's
+  long restarts = 0, dropped = 0;  // Anderson's (flow/anderson.hpp)
 };
+
 
 // The closed tank's pressure constant is fixed at one particle. The moving run's (run.cpp: the
 // highest, nearest the wall) sits in the corner of wall and lid, where the frozen march grew a
@@ -69,7 +73,7 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
   csv.precision(10);
   steps_csv.precision(10);
   csv << "t,revolutions,torque,pressure,viscous,Np\n";
-  steps_csv << "angle_deg,step,torque,pressure,viscous,tank_torque,control_torque_1,control_torque_2,max_change,growth,turn\n";
+  steps_csv << "angle_deg,step,torque,pressure,viscous,tank_torque,control_torque_1,control_torque_2,max_change,growth,turn,residual,dp_max\n";
   const double period = s.symmetry_period(), omega = s.omega();
   const auto t_run = Clock::now();
   double pressure_seconds = 0.0, viscous_seconds = 0.0, step_seconds = 0.0;
@@ -122,10 +126,23 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
     std::vector<double> dp_prev;
     double growth = 0.0, turn = 0.0;
     const double tip_speed = std::numbers::pi * s.speed * s.swept_diameter();
+    // The fixed-point solve (Scene::qs_acceleration). Its norm weighs a velocity by the tip speed
+    // and a pressure by the viscous stress mu U / l0 of the tip speed over one spacing, so that
+    // neither part swamps the least squares (the blades' pressures are ~1e4 Pa).
+    const bool accelerate = s.qs_acceleration == "anderson";
+    const double mu = s.density * s.kinematic_viscosity();
+    std::vector<double> weight(4 * layout.size(), 1.0 / tip_speed);
+    for (std::size_t i = 0; i < layout.size(); ++i) weight[4 * i + 3] = st.spacing / (mu * tip_speed);
+    flow::AndersonParams ap;
+    ap.depth = s.qs_anderson_depth;
+    flow::Anderson anderson(weight.size(), ap, weight);
+    double residual0 = 0.0;
     for (int n = 1; n <= s.qs_max_steps; ++n) {
       const std::vector<pp::Vec<3>> u_before = solver.velocities();
       const std::vector<double> p_before = solver.pressures();
+      const std::vector<double> x_before = accelerate ? flow::frozen_state<3>(solver) : std::vector<double>{};
       const auto fi = flow::frozen_step<3>(solver, layout);
+      double residual = 0.0, dp_max = 0.0;  // weighted |step(s) - s|; its largest |dp| (Pa)
       {
         std::vector<pp::Vec<3>> du(u_before.size());
         std::vector<double> dp(p_before.size());
@@ -136,6 +153,14 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
           nn += du[i].squaredNorm();
           if (!du_prev.empty()) np += du_prev[i].squaredNorm(), dot += du[i].dot(du_prev[i]);
         }
+        for (std::size_t i = 0; i < du.size(); ++i) {
+          const double w = weight[4 * i + 3] * dp[i];
+          residual += du[i].squaredNorm() / (tip_speed * tip_speed) + w * w;
+          dp_max = std::max(dp_max, std::abs(dp[i]));
+        }
+        residual = std::sqrt(residual);
+        if (n == 1) residual0 = residual > 0.0 ? residual : 1.0;
+        residual /= residual0;
         growth = np > 0.0 ? std::sqrt(nn / np) : 0.0;
         turn = np > 0.0 && nn > 0.0 ? dot / std::sqrt(nn * np) : 0.0;
         du_prev = std::move(du);
@@ -160,7 +185,11 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
       // drifts, docs/tank.md).
       const double change = n > 10 ? std::abs(drive.back() - drive[drive.size() - 11]) / std::abs(drive.back())
                                    : std::numeric_limits<double>::infinity();
-      const bool last = (n >= s.qs_min_steps && change < s.qs_tolerance) || n == s.qs_max_steps;
+      // Accelerated: the fixed point's residual is the rule (the torque of an Anderson iterate can
+      // stand still for 10 steps while the state still moves).
+      const bool converged = n >= s.qs_min_steps && (accelerate ? residual < s.qs_residual_tolerance : change < s.qs_tolerance);
+      const bool last = converged || n == s.qs_max_steps;
+      a.residual = residual;
       // The wall fits (half a step's time at 8.5e3) only every 10 steps and at the last: they are
       // reported, not the monitor; the CSV repeats the last value between.
       if (n == 1 || n % 10 == 0 || last) {
@@ -173,19 +202,25 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
       steps_csv << a.angle * 180 / std::numbers::pi << ',' << n << ',' << a.impeller.drive << ','
                 << a.impeller.drive_pressure << ',' << a.impeller.drive_viscous << ',' << a.tank.total << ','
                 << a.control[0].drive << ',' << a.control[1].drive << ',' << fi.max_change / tip_speed << ',' << growth
-                << ',' << turn << '\n';
+                << ',' << turn << ',' << residual << ',' << dp_max << '\n';
       steps_csv.flush();
       if (o.progress && (n % 10 == 0 || n == 1))
         std::fprintf(stderr, "tank quasi-static: step %d  drive torque %.5g N m (pressure %.3g, viscous %.3g)  "
                      "tank %.5g N m  control %.5g / %.5g N m  change/10 steps %.2e  max |du| %.2e tip speed  "
-                     "at r %.3g z %.3g theta %.0f deg, p there %.3g Pa  growth %.4f turn %+.3f  step %.3g s\n", n, a.impeller.drive,
+                     "at r %.3g z %.3g theta %.0f deg, p there %.3g Pa  growth %.4f turn %+.3f  residual %.3e  step %.3g s\n", n, a.impeller.drive,
                      a.impeller.drive_pressure, a.impeller.drive_viscous, a.tank.total, a.control[0].drive,
                      a.control[1].drive, change, fi.max_change / tip_speed, layout[fi.max_at].head<2>().norm(),
                      layout[fi.max_at][2], std::atan2(layout[fi.max_at][1], layout[fi.max_at][0]) * 180 / std::numbers::pi,
-                     st.pressure[fi.max_at], growth, turn, fi.step.seconds);
-      if (n >= s.qs_min_steps && change < s.qs_tolerance) {
+                     st.pressure[fi.max_at], growth, turn, residual, fi.step.seconds);
+      if (converged) {
         a.steady = true;
         break;
+      }
+      if (accelerate && n < s.qs_max_steps) {
+        // The next state from this step's (x, step(x)); the last step's output stays the result.
+        flow::set_frozen_state<3>(solver, layout, anderson.next(x_before, flow::frozen_state<3>(solver)));
+        a.restarts = anderson.restarts();
+        a.dropped = anderson.dropped();
       }
     }
     a.seconds = since(t_angle);
@@ -233,7 +268,8 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
                          {"control_torque", {a.control[0].drive, a.control[1].drive}},
                          {"control_through", {a.control[0].through, a.control[1].through}},
                          {"control_walls", {a.control[0].walls, a.control[1].walls}},
-                         {"seconds", a.seconds}});
+                         {"residual", a.residual}, {"anderson_restarts", a.restarts},
+                         {"anderson_dropped", a.dropped}, {"seconds", a.seconds}});
   }
   const double control = 0.5 * (c0 + c1);
   const double np_of = power_number(power(s.speed, 1.0), s.density, s.speed, s.swept_diameter());  // Np per N m
@@ -260,6 +296,7 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
       {"dt", dt},
       {"threads", omp_get_max_threads()},
       {"mode", "quasi_static"},
+      {"acceleration", s.qs_acceleration},
       {"np_re_route", "control cylinders (mean of np_re_control)"},
       {"np_re_wall", drive * np_of * s.reynolds},
       {"torque_wall", drive},

@@ -119,6 +119,11 @@ void Scene::validate() const {
           "1 to quasi_static.max_steps");
   require(qs_tolerance > 0 && qs_tolerance < 1, "quasi_static.tolerance", qs_tolerance, "(0, 1)");
   require(qs_lattice_offset >= 0 && qs_lattice_offset < 1, "quasi_static.lattice_offset", qs_lattice_offset, "[0, 1)");
+  if (qs_acceleration != "none" && qs_acceleration != "anderson")
+    throw Error("tank: quasi_static.acceleration = '" + qs_acceleration + "' is not one of none, anderson");
+  require(qs_anderson_depth >= 1 && qs_anderson_depth <= 200, "quasi_static.anderson_depth", qs_anderson_depth, "1 to 200");
+  require(qs_residual_tolerance > 0 && qs_residual_tolerance < 1, "quasi_static.residual_tolerance",
+          qs_residual_tolerance, "(0, 1)");
   require(vtu_per_revolution >= 0 && vtu_per_revolution <= 1000, "output.vtu_per_revolution",
           vtu_per_revolution, "0 to 1000");
   // The thinnest gap must hold fluid particles: between the blade tip and the baffles.
@@ -178,6 +183,9 @@ Scene from_toml(TomlScene& t) {
   t.read("quasi_static", "min_steps", s.qs_min_steps);
   t.read("quasi_static", "tolerance", s.qs_tolerance);
   t.read("quasi_static", "lattice_offset", s.qs_lattice_offset);
+  t.read("quasi_static", "acceleration", s.qs_acceleration);
+  t.read("quasi_static", "anderson_depth", s.qs_anderson_depth);
+  t.read("quasi_static", "residual_tolerance", s.qs_residual_tolerance);
   t.read("output", "vtu_per_revolution", s.vtu_per_revolution);
   t.finish();
   try {

@@ -79,6 +79,15 @@ struct Scene {
   // baffles' mid-planes on lattice planes; 0.5 (the moving run's) left a 1.33 l0 void beside
   // every baffle at 3e4, where a mode grew 15 % a step (docs/tank.md, session 9).
   double qs_lattice_offset = 0.0;
+  // The accelerated fixed point (session 10; flow/anderson.hpp): "anderson" solves the frozen
+  // march's fixed point by Anderson acceleration of depth anderson_depth and stops when the
+  // step's weighted change |step(s) - s| fell below residual_tolerance of the first step's;
+  // "none" (the default) is the plain march with the torque rule above. The fixed point is
+  // ill-conditioned (near-null pressure modes by the walls; docs/tank.md, session 10), so the
+  // accelerated march does not give a better Np Re.
+  std::string qs_acceleration = "none";
+  int qs_anderson_depth = 20;
+  double qs_residual_tolerance = 1e-6;
   // [output]
   int vtu_per_revolution = 4;  // VTU frames per revolution, 0 = none
 

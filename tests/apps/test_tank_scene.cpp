@@ -107,6 +107,13 @@ TEST(TankScene, QuasiStaticKeysAreReadAndRefusedWithTheirKey) {
   EXPECT_NE(refusal("[quasi_static]\nstep = 3\n").find("quasi_static.step"), std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\nlattice_offset = 1.5\n").find("quasi_static.lattice_offset"), std::string::npos);
   EXPECT_DOUBLE_EQ(tank::parse_scene("[quasi_static]\nlattice_offset = 0.5\n", "t.toml").qs_lattice_offset, 0.5);
+  const auto a = tank::parse_scene("[quasi_static]\nacceleration = \"anderson\"\nanderson_depth = 7\n", "t.toml");
+  EXPECT_EQ(a.qs_acceleration, "anderson");
+  EXPECT_EQ(a.qs_anderson_depth, 7);
+  EXPECT_NE(refusal("[quasi_static]\nacceleration = \"gmres\"\n").find("quasi_static.acceleration"), std::string::npos);
+  EXPECT_NE(refusal("[quasi_static]\nanderson_depth = 0\n").find("quasi_static.anderson_depth"), std::string::npos);
+  EXPECT_NE(refusal("[quasi_static]\nresidual_tolerance = 2.0\n").find("quasi_static.residual_tolerance"),
+            std::string::npos);
 }
 
 TEST(TankScene, SymmetryPeriodIsThatOfBladesAndBaffles) {

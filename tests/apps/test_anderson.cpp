@@ -1,0 +1,213 @@
+// Anderson acceleration of a fixed-point iteration (flow/anderson.hpp): on affine maps
+// x <- J x + c with a known fixed point, where the plain iteration diverges (an eigenvalue of J
+// above 1) or creeps (one at 0.999), the accelerated one converges; its safeguard keeps the
+// iterates finite when the differences become dependent; bad input is refused.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "flow/anderson.hpp"
+#include "flow/frozen.hpp"
+#include "pamg/error.hpp"
+#include "pamg/particles/walls.hpp"
+
+namespace flow = pamg::mps::flow;
+
+namespace {
+// J = Q diag(lambda) Q^T R, with Q a random rotation and R a mild non-normal shear, so that the
+// modes are neither orthogonal nor aligned with the axes.
+struct AffineMap {
+  Eigen::MatrixXd J;
+  Eigen::VectorXd c, fixed;
+  std::vector<double> apply(const std::vector<double>& x) const {
+    const Eigen::Map<const Eigen::VectorXd> xv(x.data(), static_cast<Eigen::Index>(x.size()));
+    const Eigen::VectorXd y = J * xv + c;
+    return {y.data(), y.data() + y.size()};
+  }
+  double error(const std::vector<double>& x) const {
+    const Eigen::Map<const Eigen::VectorXd> xv(x.data(), static_cast<Eigen::Index>(x.size()));
+    return (xv - fixed).norm() / fixed.norm();
+  }
+};
+
+AffineMap make_map(int n, double dominant, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd m(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) m(i, j) = u(rng);
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(m);
+  const Eigen::MatrixXd q = qr.householderQ();
+  Eigen::VectorXd lambda(n);
+  for (int i = 0; i < n; ++i) lambda[i] = 0.98 * i / n;  // a slow spectrum, as the frozen march's
+  lambda[n - 1] = dominant;
+  Eigen::MatrixXd shear = Eigen::MatrixXd::Identity(n, n);
+  for (int i = 0; i + 1 < n; ++i) shear(i, i + 1) = 0.2;
+  AffineMap f;
+  f.J = shear * q * lambda.asDiagonal() * q.transpose() * shear.inverse();
+  f.c = Eigen::VectorXd::NullaryExpr(n, [&]() { return u(rng); });
+  f.fixed = (Eigen::MatrixXd::Identity(n, n) - f.J).partialPivLu().solve(f.c);
+  return f;
+}
+}  // namespace
+
+TEST(Anderson, ConvergesWhereThePlainIterationDiverges) {
+  const int n = 60;
+  for (double dominant : {1.05, 0.999}) {
+    const auto map = make_map(n, dominant, 7);
+    std::vector<double> plain(n, 0.0), x(n, 0.0);
+    flow::AndersonParams p;
+    p.depth = 20;
+    flow::Anderson aa(n, p);
+    for (int k = 0; k < 300; ++k) {
+      plain = map.apply(plain);
+      x = aa.next(x, map.apply(x));
+    }
+    EXPECT_LT(map.error(x), 1e-8) << "dominant " << dominant;
+    // The plain iteration: away from the fixed point by its slow mode (0.999^300 = 0.74) or
+    // off to infinity (1.05^300).
+    EXPECT_GT(map.error(plain), 0.1) << "dominant " << dominant;
+  }
+}
+
+TEST(Anderson, SafeguardDropsDependentDifferences) {
+  // A 3-dimensional map with depth 10: after 3 differences the next ones are in their span; the
+  // condition test drops columns, the iterates stay finite and at the fixed point.
+  const auto map = make_map(3, 1.2, 3);
+  flow::AndersonParams p;
+  p.depth = 10;
+  flow::Anderson aa(3, p);
+  std::vector<double> x(3, 0.0);
+  for (int k = 0; k < 30; ++k) {
+    x = aa.next(x, map.apply(x));
+    for (double v : x) ASSERT_TRUE(std::isfinite(v)) << "iteration " << k;
+  }
+  EXPECT_LT(map.error(x), 1e-10);
+  EXPECT_GT(aa.dropped(), 0);
+}
+
+TEST(Anderson, WeightsChangeTheNormNotTheFixedPoint) {
+  const int n = 20;
+  const auto map = make_map(n, 1.02, 11);
+  std::vector<double> w(n, 1.0);
+  for (int i = 0; i < n; i += 4) w[i] = 1e-3;  // one entry in four in other units
+  flow::Anderson aa(n, {}, w);
+  std::vector<double> x(n, 0.0);
+  for (int k = 0; k < 120; ++k) x = aa.next(x, map.apply(x));
+  EXPECT_LT(map.error(x), 1e-8);
+  EXPECT_LT(aa.residual(), 1e-8 * map.fixed.norm());
+}
+
+TEST(Anderson, RefusesBadInput) {
+  flow::AndersonParams bad;
+  bad.depth = 0;
+  EXPECT_THROW(flow::Anderson(4, bad), pamg::Error);
+  EXPECT_THROW(flow::Anderson(0, {}), pamg::Error);
+  EXPECT_THROW(flow::Anderson(4, {}, std::vector<double>(3, 1.0)), pamg::Error);
+  EXPECT_THROW(flow::Anderson(4, {}, std::vector<double>{1.0, 0.0, 1.0, 1.0}), pamg::Error);
+  flow::Anderson aa(4, {});
+  EXPECT_THROW(aa.next(std::vector<double>(4), std::vector<double>(5)), pamg::Error);
+  EXPECT_THROW(aa.next(std::vector<double>(4), std::vector<double>(4, NAN)), pamg::Error);
+}
+
+// The frozen march itself (flow/frozen.hpp) in the smallest closed stirred vessel: a 2D box
+// round a turning 12-gon, the incremental projection, the pressure fixed at one particle (the
+// tank's quasi-static set-up in 2D). The plain march converges nowhere in such a vessel (its
+// Jacobian has eigenvalues above 1: pressure modes next to the rotor, docs/tank.md session 10),
+// so the accelerated one is checked against the fixed point solved directly from the step's
+// Jacobian, built column by column from the step itself.
+namespace {
+struct StirredBox {
+  pamg::particles::Walls<2> walls;
+  std::vector<flow::Vec<2>> x;
+  flow::FlowParams<2> fp;
+  std::vector<std::uint8_t> reference;
+  std::vector<double> weight;  // velocities by the rim speed U, pressures by mu U / l0
+  StirredBox(int m, double dt) {
+    namespace pp = pamg::particles;
+    const double l0 = 1.0 / m;
+    pp::add_box<2>(walls, {{0, 0}, {1, 1}}, true);
+    pp::RigidMotion<2> spin;
+    spin.centre = flow::Vec<2>(0.5, 0.5);
+    spin.omega = 1.0;
+    const int body = walls.add_body(spin);
+    pp::add_cylinder<2>(walls, spin.centre, 0.2, 12, false, body);
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i) {
+        const flow::Vec<2> p((i + 0.5) * l0, (j + 0.5) * l0);
+        if ((p - spin.centre).norm() > 0.2 + 0.5 * l0) x.push_back(p);
+      }
+    fp.spacing = l0;
+    fp.rho = 1.0;
+    fp.nu = 1.0;
+    fp.dt = dt * l0 * l0;
+    fp.free_surface = false;
+    fp.incremental = true;
+    reference.assign(x.size(), 0);
+    reference[x.size() - 1] = 1;  // the corner farthest from the first particle
+    const double U = 0.2;
+    weight.assign(3 * x.size(), 1.0 / U);
+    for (std::size_t i = 2; i < weight.size(); i += 3) weight[i] = l0 / (fp.rho * fp.nu * U);
+  }
+  flow::FlowSolver<2> solver() const {
+    flow::FlowSolver<2> s(walls, fp, x, std::vector<flow::Vec<2>>(x.size(), flow::Vec<2>::Zero()));
+    s.set_pressure_outlet(reference);
+    return s;
+  }
+};
+
+}  // namespace
+
+TEST(Anderson, FrozenStirredBoxReachesTheDirectFixedPoint) {
+  const StirredBox box(10, 1.6);
+  const std::size_t n = box.weight.size();
+  // The step's Jacobian column by column (the step is affine on the frozen layout), in the
+  // weighted coordinates, and the fixed point (I - J) s = c by a dense LU.
+  auto s = box.solver();
+  auto step = [&](const std::vector<double>& w) {
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = w[i] / box.weight[i];
+    flow::set_frozen_state<2>(s, box.x, x);
+    flow::frozen_step<2>(s, box.x);
+    auto g = flow::frozen_state<2>(s);
+    for (std::size_t i = 0; i < n; ++i) g[i] *= box.weight[i];
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(n)));
+  };
+  const Eigen::VectorXd c = step(std::vector<double>(n, 0.0));
+  Eigen::MatrixXd J(n, n);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::vector<double> e(n, 0.0);
+    e[k] = 1.0;
+    J.col(static_cast<Eigen::Index>(k)) = step(e) - c;
+  }
+  const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n) - J;
+  const Eigen::VectorXd fixed = M.partialPivLu().solve(c);
+  const Eigen::VectorXcd eig = J.eigenvalues();
+  int above = 0;
+  for (Eigen::Index i = 0; i < eig.size(); ++i) above += std::abs(eig[i]) > 1.0;
+  const Eigen::VectorXd sv = M.jacobiSvd().singularValues();
+  // The plain march (a power iteration on J) and the accelerated one, from rest.
+  Eigen::VectorXd plain = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  for (int k = 0; k < 300; ++k) plain = J * plain + c;
+  flow::AndersonParams ap;
+  ap.depth = static_cast<int>(n);  // unbounded: GMRES on (I - J) s = c
+  flow::Anderson aa(n, ap);
+  std::vector<double> x(n, 0.0);
+  int steps = 0;
+  for (; steps < static_cast<int>(2 * n); ++steps) {
+    const Eigen::VectorXd g = J * Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(n)) + c;
+    x = aa.next(x, std::vector<double>(g.data(), g.data() + g.size()));
+    if (aa.residual() < 1e-9 * c.norm()) break;
+  }
+  const Eigen::Map<const Eigen::VectorXd> xa(x.data(), static_cast<Eigen::Index>(n));
+  std::printf("stirred box: %zu particles, %d eigenvalues of J above 1 (largest %.5f), singular values of I - J "
+              "%.3e .. %.3e; |s*| / |c| = %.1f; plain march after 300 steps: |s - s*| / |s*| = %.3e; anderson "
+              "after %d: %.3e\n", box.x.size(), above, eig.cwiseAbs().maxCoeff(), sv.minCoeff(), sv.maxCoeff(),
+              fixed.norm() / c.norm(), (plain - fixed).norm() / fixed.norm(), steps, (xa - fixed).norm() / fixed.norm());
+  EXPECT_GT(above, 0);  // the plain march diverges here
+  EXPECT_GT((plain - fixed).norm(), 0.1 * fixed.norm());
+  EXPECT_LT((xa - fixed).norm(), 1e-6 * fixed.norm());
+}
