@@ -72,6 +72,11 @@ void Hierarchy::build(std::vector<SetupPhase>& profile) {
   auto too_big = [&](const CsrMatrix& m) {
     return m.rows > p.coarse_size || m.nnz() > p.coarse_nonzeros;
   };
+  // Quality pairing until a pass of it coarsens by less than quality_min_ratio; from that pass
+  // on, every pass of every level pairs plainly: on MPS 3D (33 entries per row) the quality
+  // passes coarsen by 1.31-1.35 on every level, so trying each level again only costs a wasted
+  // quality pass per level (docs/solver.md, "Choice by size and kind").
+  bool quality = p.aggregation.kind == AggregationKind::quality;
   while (num_levels() < p.max_levels && too_big(levels_.back().a)) {
     const int k = num_levels() - 1;
     Level& fine = levels_.back();
@@ -80,7 +85,6 @@ void Hierarchy::build(std::vector<SetupPhase>& profile) {
     std::vector<Aggregates> passes;
     // Quality pairing: the row sums of the level's symmetric part, summed over the pairs for
     // the next pass (so that couplings to rows left out still count, as in the fine matrix).
-    const bool quality = p.aggregation.kind == AggregationKind::quality;
     std::vector<double> row_sums;
     if (quality) row_sums = symmetric_row_sums(view, symmetric_);
     for (int pass = 0; pass < p.aggregation.passes; ++pass) {
@@ -90,8 +94,10 @@ void Hierarchy::build(std::vector<SetupPhase>& profile) {
           // Shown in the setup profile (pamg-solve -v) under its own name.
           timer.done("quality_too_few_pairs", k);
           passes.back() = pairwise_aggregation(view, p.aggregation, pass == 0, symmetric_);
+          quality = false;
+        } else if (pass + 1 < p.aggregation.passes) {
+          row_sums = aggregate_sums(passes.back(), row_sums);
         }
-        if (pass + 1 < p.aggregation.passes) row_sums = aggregate_sums(passes.back(), row_sums);
       } else {
         passes.push_back(pairwise_aggregation(view, p.aggregation, pass == 0, symmetric_));
       }

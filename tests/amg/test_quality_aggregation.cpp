@@ -227,3 +227,53 @@ TEST(QualityAggregation, WideStencilFallsBackToPlainPairing) {
   ASSERT_GT(h.num_levels(), 1);
   EXPECT_LT(h.level(1).a.rows, n / 3);
 }
+
+TEST(QualityAggregation, SlowQualityCoarseningFallsBackToPlainPairingEverywhere) {
+  // The MPS 3D stencil on a cubic lattice (weights re/r - 1 for r < re = 2.1 l0: 32 neighbours
+  // at distances 1, sqrt 2, sqrt 3 and 2, zero row sums but for the outer layer), each pair's
+  // weight varied by up to +-40 % (a hash of the pair, as a jittered layout varies them): the
+  // quality pass pairs only part of the rows (here 1.40; the suite's MPS 3D: 1.31-1.35), below
+  // quality_min_ratio = 1.5, so that pass and every later pass of every level pair plainly and
+  // the hierarchy is the plain-pairing one.
+  const pamg::index_t m = 16, n = m * m * m;
+  const double re = 2.1, spread = 0.4;
+  std::vector<pamg::index_t> ri, ci;
+  std::vector<double> v;
+  for (pamg::index_t z = 0; z < m; ++z)
+    for (pamg::index_t y = 0; y < m; ++y)
+      for (pamg::index_t x = 0; x < m; ++x) {
+        const pamg::index_t i = (z * m + y) * m + x;
+        double diag = 0;
+        for (int dz = -2; dz <= 2; ++dz)
+          for (int dy = -2; dy <= 2; ++dy)
+            for (int dx = -2; dx <= 2; ++dx) {
+              const double r = std::sqrt(double(dx * dx + dy * dy + dz * dz));
+              if (r == 0 || r >= re) continue;
+              const pamg::index_t X = x + dx, Y = y + dy, Z = z + dz;
+              const pamg::index_t j = (Z * m + Y) * m + X;  // outside the lattice: hashed only
+              const unsigned h = static_cast<unsigned>(std::min(i, j)) * 2654435761u ^
+                                 static_cast<unsigned>(std::max(i, j)) * 40503u;
+              const double w = (re / r - 1) * (1 + spread * ((h % 1000) / 500.0 - 1));
+              diag += w;  // neighbours outside the lattice: Dirichlet
+              if (X < 0 || X >= m || Y < 0 || Y >= m || Z < 0 || Z >= m) continue;
+              ri.push_back(i), ci.push_back(j), v.push_back(-w);
+            }
+        ri.push_back(i), ci.push_back(i), v.push_back(diag);
+      }
+  const pamg::CsrMatrix a = pamg::from_triplets(n, n, ri, ci, v, pamg::Duplicates::sum);
+  const std::vector<double> t = pamg::symmetric_row_sums(a.view(), true);
+  const pamg::Aggregates alone = pamg::quality_aggregation(a.view(), {}, true, true, t);
+  const double ratio = double(n) / alone.count;
+  EXPECT_GT(ratio, 1.25);  // above the old bound, which kept it
+  EXPECT_LT(ratio, pamg::AggregationParams{}.quality_min_ratio);
+  pamg::HierarchyParams p;
+  p.coarse_size = 100;
+  p.aggregation.kind = pamg::AggregationKind::quality;
+  const pamg::Hierarchy hq(a.view(), p);
+  p.aggregation.kind = pamg::AggregationKind::pairwise;
+  const pamg::Hierarchy hp(a.view(), p);
+  ASSERT_GT(hp.num_levels(), 2);
+  ASSERT_EQ(hq.num_levels(), hp.num_levels());
+  for (int k = 0; k + 1 < hp.num_levels(); ++k)
+    EXPECT_EQ(hq.level(k).to_coarse.aggregate, hp.level(k).to_coarse.aggregate) << "level " << k;
+}

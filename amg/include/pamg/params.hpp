@@ -55,9 +55,12 @@ Symmetry parse_symmetry(std::string_view s);
 struct AggregationParams {
   AggregationKind kind = AggregationKind::automatic;
   double quality_bound = 10.0;     // kappa_bar of the quality pairing (AGMG's default)
-  double quality_min_ratio = 1.25;  // a quality pass coarsening rows by less than this is redone
-                                    // by plain pairing: on wide stencils (LSMPS, ~30
-                                    // neighbours) hardly any pair meets the bound
+  double quality_min_ratio = 1.5;  // a quality pass coarsening rows by less than this is redone
+                                   // by plain pairing, and so is every later pass and level: on
+                                   // LSMPS hardly any pair meets the bound (1.01), on MPS 3D a
+                                   // third of the rows (1.31-1.35 on every level: 8 levels,
+                                   // operator complexity 1.94); the other suite families
+                                   // coarsen by >= 1.79 (docs/solver.md, "Choice by size and kind")
   double strength = 0.25;          // beta: j is a strong neighbour of i if -a_ij >= beta max_k(-a_ik)
   double diagonal_dominance = 5.0;  // rows with a_ii >= this * sum_j |a_ij| stay out of aggregation
   int passes = 2;                  // pairwise passes per level (2 = double pairwise, aggregates <= 4)
