@@ -98,6 +98,8 @@ struct Solver::Impl {
   // CPU time (docs/solver.md, "Choice by size and kind"): under FCG quality pairing was faster
   // on 7 of the 10 symmetric families (1.12x in geometric mean; 1.9x on 3D Poisson) and slower
   // on both non-symmetric ones; under BiCGSTAB it lost on 6 of the 12 (1.7x on aniso-1e-2).
+  // Where its passes coarsen by less than AggregationParams::quality_min_ratio (MPS 3D: 1.31-1.35)
+  // the hierarchy pairs plainly from there on (Hierarchy::build).
   // The symmetry found here is handed to the hierarchy, which then does not test it again.
   // tested: the symmetry of m when already tested (in/out).
   HierarchyParams resolve_aggregation(const CsrView& m, bool& validated,
