@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "hierarchy_detail.hpp"
@@ -83,10 +84,18 @@ void Hierarchy::build(std::vector<SetupPhase>& profile) {
     const bool quality = p.aggregation.kind == AggregationKind::quality;
     std::vector<double> row_sums;
     if (quality) row_sums = symmetric_row_sums(view, symmetric_);
+    std::optional<ExactQuality> exact;  // AggregationParams::exact_quality: the level's entries
+    if (quality && p.aggregation.exact_quality && p.aggregation.passes > 1)
+      exact.emplace(view, symmetric_, row_sums);
     for (int pass = 0; pass < p.aggregation.passes; ++pass) {
       if (quality) {
-        passes.push_back(quality_aggregation(view, p.aggregation, pass == 0, symmetric_, row_sums));
-        if (passes.back().count * p.aggregation.quality_min_ratio > view.rows) {
+        QualityLevel level;
+        if (exact && pass > 0) level = exact->level(passes);
+        passes.push_back(quality_aggregation(view, p.aggregation, pass == 0, symmetric_, row_sums,
+                                             exact && pass > 0 ? &level : nullptr));
+        // A later exact pass that pairs little is the check at work (lines of 4 rejected).
+        if (!(exact && pass > 0) &&
+            passes.back().count * p.aggregation.quality_min_ratio > view.rows) {
           // Shown in the setup profile (pamg-solve -v) under its own name.
           timer.done("quality_too_few_pairs", k);
           passes.back() = pairwise_aggregation(view, p.aggregation, pass == 0, symmetric_);

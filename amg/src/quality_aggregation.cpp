@@ -72,7 +72,8 @@ std::vector<double> aggregate_sums(const Aggregates& agg, std::span<const double
 }
 
 Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, bool exclude_dominant,
-                               bool symmetric, std::span<const double> row_sums) {
+                               bool symmetric, std::span<const double> row_sums,
+                               const QualityLevel* level) {
   const index_t n = a.rows;
   if (p.block_rows < 0) throw Error("aggregation: block_rows must be >= 0");
   if (!(p.quality_bound > 0)) throw Error("aggregation: quality_bound must be > 0");
@@ -106,6 +107,7 @@ Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, boo
   for (index_t b = 0; b < nblocks; ++b) {
     const index_t lo = starts[b], hi = starts[b + 1];
     index_t count = 0;
+    std::vector<index_t> union_rows;  // level rows of i and its partner (exact quality)
     // Natural order, as AGMG: every row before i is marked, so a partner always comes after
     // i and the aggregates are numbered in the order of their first row.
     for (index_t i = lo; i < hi; ++i) {
@@ -123,6 +125,16 @@ Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, boo
       }
       out.aggregate[i] = count;
       marked[i] = 1;
+      // Exact check (AGMG): the partner chosen by the estimate, then the union's own mu from
+      // the level's entries; rejected, i stays alone (only the best candidate is tested: one
+      // dense eigenproblem per row instead of one per neighbour).
+      if (partner >= 0 && best < p.quality_bound && level != nullptr) {
+        union_rows.assign(level->members.begin() + level->members_ptr[i],
+                          level->members.begin() + level->members_ptr[i + 1]);
+        union_rows.insert(union_rows.end(), level->members.begin() + level->members_ptr[partner],
+                          level->members.begin() + level->members_ptr[partner + 1]);
+        if (!(level_aggregate_quality(*level, union_rows) < p.quality_bound)) partner = -1;
+      }
       if (partner >= 0 && best < p.quality_bound) {
         out.aggregate[partner] = count;
         marked[partner] = 1;

@@ -48,6 +48,7 @@ struct Options {
   std::string aggregation{pamg::to_string(pamg::AggregationParams{}.kind)};
   std::string symmetry{pamg::to_string(pamg::HierarchyParams{}.symmetry)};
   double quality_bound = pamg::AggregationParams{}.quality_bound;
+  std::string quality_check = "pair-matrix";
   std::string cycle_precision = "single";
   std::string cycle_coefficients = "adaptive";
   bool json = false;
@@ -130,6 +131,7 @@ int run(const Options& o) {
   params.hierarchy.aggregation.kind = pamg::parse_aggregation(o.aggregation);
   params.hierarchy.symmetry = pamg::parse_symmetry(o.symmetry);
   params.hierarchy.aggregation.quality_bound = o.quality_bound;
+  params.hierarchy.aggregation.exact_quality = o.quality_check == "exact";
   params.hierarchy.single_precision_cycle = o.cycle_precision == "single";
   params.cycle.fixed_coefficients = o.cycle_coefficients == "fixed";
   params.verbosity = o.verbosity;
@@ -253,6 +255,13 @@ int main(int argc, char** argv) {
                  "PA-AMG, --aggregation quality: kappa_bar, the largest accepted pair quality")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--quality-check", o.quality_check,
+                 "PA-AMG, --aggregation quality: the second pass judges a union of two pairs by "
+                 "the pair formula on the pair matrix (pair-matrix) or by its exact quality from "
+                 "the level's entries (exact, AGMG's check: rejects lines of 4, mu 6.83, with "
+                 "--quality-bound 6.5; docs/solver.md, \"BiCGSTAB flatness\")")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"pair-matrix", "exact"}));
   app.add_option("--cycle-precision", o.cycle_precision,
                  "PA-AMG: the K-cycle reads the level matrices in single or double precision")
       ->capture_default_str()

@@ -1,12 +1,14 @@
 // pamg-gen: writes the particle Poisson test matrices (MPS or LSMPS Laplacian on a perturbed
 // lattice or a random layout, Dirichlet boundary) as Matrix Market files, or PETSc binary files
 // when the name ends in .petsc or .bin, for pamg-solve and the benchmarks. The matrix has a positive diagonal (it discretises -lap), as the solver expects.
+// `pamg-gen grid` writes the grid families of `pamg-bench suite` (pamg::gallery) the same way.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <string>
 
 #include "pamg/error.hpp"
+#include "pamg/gallery.hpp"
 #include "pamg/io.hpp"
 #include "pamg/particles/poisson.hpp"
 
@@ -57,6 +59,26 @@ int run(Options& o, pp::Discretization method) {
   return 0;
 }
 
+// The suite's grid families on an m x m grid (bench/suite.cpp names them the same way).
+struct GridOptions {
+  std::string family;
+  int side = 0;
+  std::string matrix;
+};
+
+int run_grid(const GridOptions& g) {
+  pamg::CsrMatrix a;
+  if (g.family == "poisson2d") a = pamg::gallery::poisson2d(g.side, g.side);
+  else if (g.family == "aniso-1e-3") a = pamg::gallery::poisson2d(g.side, g.side, 1e-3);
+  else if (g.family == "aniso-1e-2") a = pamg::gallery::poisson2d(g.side, g.side, 1e-2);
+  else if (g.family == "convdiff-pe100") a = pamg::gallery::convection_diffusion2d(g.side, g.side, 100);
+  else a = pamg::gallery::jump_poisson2d(g.side, g.side, 1e4);  // jump-1e4 (checked by CLI)
+  pamg::write_matrix(g.matrix, a.view());
+  std::printf("%s: %s on a %d x %d grid, %d rows, %lld nonzeros\n", g.matrix.c_str(),
+              g.family.c_str(), g.side, g.side, a.rows, static_cast<long long>(a.nnz()));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,8 +90,16 @@ int main(int argc, char** argv) {
   auto* ls2 = app.add_subcommand("lsmps-poisson2d", "2D Poisson, LSMPS type-A Laplacian");
   auto* ls3 = app.add_subcommand("lsmps-poisson3d", "3D Poisson, LSMPS type-A Laplacian");
   for (auto* s : {mps2, mps3, ls2, ls3}) add_options(s, o);
+  auto* grid = app.add_subcommand("grid", "the grid families of pamg-bench suite (5-point stencils on m x m)");
+  GridOptions g;
+  grid->add_option("--family", g.family, "grid family")
+      ->required()
+      ->check(CLI::IsMember({"poisson2d", "aniso-1e-3", "aniso-1e-2", "convdiff-pe100", "jump-1e4"}));
+  grid->add_option("--side,-m", g.side, "grid points per side (m^2 rows)")->required()->check(CLI::Range(2, 20000));
+  grid->add_option("-o,--output", g.matrix, "matrix (.petsc/.bin: PETSc binary, else Matrix Market)")->required();
   CLI11_PARSE(app, argc, argv);
   try {
+    if (grid->parsed()) return run_grid(g);
     if (mps2->parsed()) return run<2>(o, pp::Discretization::mps);
     if (mps3->parsed()) return run<3>(o, pp::Discretization::mps);
     if (ls2->parsed()) return run<2>(o, pp::Discretization::lsmps);

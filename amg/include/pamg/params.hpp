@@ -58,6 +58,12 @@ struct AggregationParams {
   double quality_min_ratio = 1.25;  // a quality pass coarsening rows by less than this is redone
                                     // by plain pairing: on wide stencils (LSMPS, ~30
                                     // neighbours) hardly any pair meets the bound
+  bool exact_quality = false;       // quality pairing, passes after the first: a union of two
+                                    // aggregates only when its exact mu(G) (from the level's own
+                                    // entries, AGMG's check of its aggregates of 4) is below
+                                    // quality_bound, and no fallback to plain pairing; false:
+                                    // the pair formula on the pair matrix, which accepts lines
+                                    // of 4 (mu 6.83; docs/solver.md, "BiCGSTAB flatness")
   double strength = 0.25;          // beta: j is a strong neighbour of i if -a_ij >= beta max_k(-a_ik)
   double diagonal_dominance = 5.0;  // rows with a_ii >= this * sum_j |a_ij| stay out of aggregation
   int passes = 2;                  // pairwise passes per level (2 = double pairwise, aggregates <= 4)
