@@ -2,6 +2,8 @@
 // hierarchy's aggregates under it, and the BiCGSTAB iteration counts it keeps flat.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
@@ -257,4 +259,23 @@ TEST(ExactQuality, BicgstabStaysFlatOnTheHardFamilies) {
     EXPECT_LE(its[1], 1.3 * its[0] + 1) << family << ": " << its[0] << " -> " << its[1];
     EXPECT_LE(its[1], 12) << family;
   }
+}
+
+TEST(ExactQuality, SameAggregatesAtOneAndTwoThreads) {
+  // The exact check runs inside the parallel blocks of the pairing (its scratch per thread).
+  const pamg::CsrMatrix a = pamg::gallery::convection_diffusion2d(200, 200, 100);
+  pamg::HierarchyParams p;
+  p.aggregation.kind = pamg::AggregationKind::quality;
+  p.aggregation.exact_quality = true;
+  p.aggregation.quality_bound = 6.5;
+  p.aggregation.block_rows = 8000;
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const pamg::Hierarchy one(a.view(), p);
+  omp_set_num_threads(2);
+  const pamg::Hierarchy two(a.view(), p);
+  omp_set_num_threads(saved);
+  ASSERT_EQ(one.num_levels(), two.num_levels());
+  for (int k = 0; k + 1 < one.num_levels(); ++k)
+    EXPECT_EQ(one.level(k).to_coarse.aggregate, two.level(k).to_coarse.aggregate) << "level " << k;
 }
