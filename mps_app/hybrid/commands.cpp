@@ -25,6 +25,7 @@ struct Options {
   bool quiet = false;
   int checkpoint_every = 0;
   std::string resume;
+  bool samples = false;
 };
 
 // 0 done, 128 + signal for a clean stop on SIGINT/SIGTERM (hybrid and mc only).
@@ -68,6 +69,7 @@ int run_command(const Options& o) {
   }
   if (ck) r.seconds += ck->seconds_before();
   write_case(out, s, flow, r);
+  if (o.samples) write_samples_binary(out + "/outlet_samples.bin", r.samples);
   if (ck) ck->annotate_summary();
   std::printf("%s Pe = %g: M = %.5f +- %.5f, I = %.5f, %.2f s, %lld %s; wrote %s/summary.json\n",
               to_string(m).c_str(), r.pe, r.measures.mixing_index, r.measures.mixing_index_error,
@@ -102,6 +104,9 @@ void add_command(CLI::App& app) {
   sub->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS)")
       ->check(CLI::PositiveNumber);
   sub->add_flag("-q,--quiet", o->quiet, "No progress output");
+  sub->add_flag("--samples", o->samples,
+                "Also write DIR/outlet_samples.bin, the raw outlet samples (hybrid, mc): n (int64), "
+                "y, c, w (n doubles each), batch (n int32)");
   add_checkpoint_options(sub, o->checkpoint_every, o->resume,
                          "steps (hybrid) or K walkers (mc)",
                          "its method and flow too; the CSVs are written at the end",

@@ -93,6 +93,81 @@ MixingMeasures measure_samples(const OutletSamples& s, double y0, double y1, int
   return m;
 }
 
+namespace {
+// M of the samples taken as point values (only_batch < 0: all of them).
+double point_mixing(const OutletSamples& s, int only_batch, MixingMeasures* out) {
+  double wsum = 0.0, cw = 0.0;
+  long long n = 0;
+  for (std::size_t q = 0; q < s.y.size(); ++q) {
+    if (only_batch >= 0 && s.batch[q] != only_batch) continue;
+    const double wq = s.w.empty() ? 1.0 : s.w[q];
+    wsum += wq;
+    cw += wq * s.c[q];
+    ++n;
+  }
+  if (!(wsum > 0.0)) return std::nan("");
+  const double mean = cw / wsum;
+  double var = 0.0;
+  for (std::size_t q = 0; q < s.y.size(); ++q) {
+    if (only_batch >= 0 && s.batch[q] != only_batch) continue;
+    const double d = s.c[q] - mean;
+    var += (s.w.empty() ? 1.0 : s.w[q]) * d * d;
+  }
+  var /= wsum;
+  const double s0 = mean * (1.0 - mean);
+  const double seg = s0 > 0.0 ? var / s0 : 0.0;
+  if (out) {
+    out->mean = mean;
+    out->variance = var;
+    out->segregation = seg;
+    out->samples = n;
+  }
+  return 1.0 - std::sqrt(seg);
+}
+}  // namespace
+
+MixingMeasures measure_points(const OutletSamples& s, int batches) {
+  if (s.y.empty()) throw Error("hybrid: no samples crossed the outlet");
+  MixingMeasures m;
+  m.mixing_index = point_mixing(s, -1, &m);
+  if (!std::isfinite(m.mixing_index)) throw Error("hybrid: the outlet samples carry no flux");
+  double sum = 0.0, sum2 = 0.0;
+  int used = 0;
+  for (int b = 0; b < batches && batches > 1; ++b) {
+    const double mb = point_mixing(s, b, nullptr);
+    if (!std::isfinite(mb)) continue;
+    sum += mb;
+    sum2 += mb * mb;
+    ++used;
+  }
+  if (used > 1) {
+    const double mean = sum / used;
+    m.mixing_index_error = std::sqrt(std::max(sum2 - used * mean * mean, 0.0) / (used - 1) / used);
+  }
+  return m;
+}
+
+std::vector<BinnedMixing> bin_sweep(const OutletSamples& s, double y0, double y1,
+                                    const std::vector<int>& bins, int batches) {
+  std::vector<BinnedMixing> out;
+  for (int b : bins) out.push_back({b, measure_samples(s, y0, y1, b, batches)});
+  return out;
+}
+
+void write_samples_binary(const std::string& path, const OutletSamples& s) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw Error("hybrid: cannot write " + path);
+  const auto n = static_cast<std::int64_t>(s.y.size());
+  std::vector<double> w = s.w;
+  w.resize(s.y.size(), 1.0);
+  f.write(reinterpret_cast<const char*>(&n), sizeof n);
+  for (const std::vector<double>* v : {&s.y, &s.c, static_cast<const std::vector<double>*>(&w)})
+    f.write(reinterpret_cast<const char*>(v->data()), static_cast<std::streamsize>(n * sizeof(double)));
+  std::vector<std::int32_t> b(s.batch.begin(), s.batch.end());
+  f.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(n * sizeof(std::int32_t)));
+  if (!f) throw Error("hybrid: writing " + path + " failed");
+}
+
 OutletProfile rebin_profile(const OutletProfile& faces, double face_width, double y0, double y1,
                             int bins) {
   if (bins < 1 || !(y1 > y0) || !(face_width > 0.0)) throw Error("hybrid: bad outlet bins");

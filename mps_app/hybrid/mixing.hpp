@@ -63,6 +63,24 @@ OutletProfile bin_samples(const OutletSamples& s, double y0, double y1, int bins
 MixingMeasures measure_samples(const OutletSamples& s, double y0, double y1, int bins, int batches,
                                const std::vector<double>* bin_flux = nullptr);
 
+// Unbinned: every sample a point value of c (a hybrid particle; not a walker, whose 0/1 would
+// read as unmixed), weighted by w: cbar = sum w c / sum w, sigma^2 = sum w (c - cbar)^2 / sum w,
+// the continuous flow-weighted integral of REFERENCE.md evaluated at the samples, no partition
+// and no noise floor. mixing_index_error from the batches as in measure_samples.
+MixingMeasures measure_points(const OutletSamples& s, int batches);
+
+// M on each of the partitions `bins` (the convergence of the binned measure in the bin count).
+struct BinnedMixing {
+  int bins = 0;
+  MixingMeasures measures;
+};
+std::vector<BinnedMixing> bin_sweep(const OutletSamples& s, double y0, double y1,
+                                    const std::vector<int>& bins, int batches);
+
+// The samples as raw binary: n (int64), then y, c, w (n doubles each), batch (n int32).
+// Throws pamg::Error when the file cannot be written.
+void write_samples_binary(const std::string& path, const OutletSamples& s);
+
 // A grid profile (per outlet face: centre y, flux, c; faces of equal width) averaged onto
 // `bins` equal bins of [y0, y1] by overlap, flux-weighted: the common outlet partition.
 OutletProfile rebin_profile(const OutletProfile& faces, double face_width, double y0, double y1,

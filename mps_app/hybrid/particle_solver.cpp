@@ -353,6 +353,7 @@ HybridResult run_hybrid(const FlowField& flow, const HybridRunParams& p, HybridC
   res.outlet = bin_samples(slab, 0.0, w, p.bins);
   res.slab_grid_flux = measure_samples(slab_grid, 0.0, w, p.bins, hy.batches, &bin_flux);
   res.crossings = measure_samples(samples, 0.0, w, p.bins, hy.batches);
+  res.slab = std::move(slab);
   for (std::size_t i = 0; i < x.size(); ++i)
     if (x[i][0] >= 0.0 && x[i][0] < L) res.field.push_back({x[i][0], x[i][1], c[i]});
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

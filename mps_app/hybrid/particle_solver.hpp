@@ -32,6 +32,7 @@ struct HybridResult {
   MixingMeasures measures;     // particles in the slab [L - l0, L), weighted by their velocity
   MixingMeasures crossings;    // the particles crossing x = L, weighted by their count
   MixingMeasures slab_grid_flux;  // the slab's bins weighted by the grid outflow (biased)
+  OutletSamples slab;          // the slab's samples behind `measures`
   double seconds = 0.0;
   long long mean_particles = 0;
   double steps = 0;

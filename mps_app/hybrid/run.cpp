@@ -12,6 +12,20 @@
 namespace pamg::mps::hybrid {
 
 namespace {
+// The bin sweep (and for the hybrid the unbinned measure) into the details.
+void sweep_details(const OutletSamples& smp, double w, int batches, bool points, CaseResult& r) {
+  for (const auto& b : bin_sweep(smp, 0.0, w, kSweepBins, batches)) {
+    const std::string k = "mixing_index_bins_" + std::to_string(b.bins);
+    r.details.emplace_back(k, b.measures.mixing_index);
+    r.details.emplace_back(k + "_error", b.measures.mixing_index_error);
+    r.details.emplace_back("noise_floor_bins_" + std::to_string(b.bins), b.measures.noise_floor);
+  }
+  if (!points) return;
+  const auto m = measure_points(smp, batches);
+  r.details.emplace_back("mixing_index_points", m.mixing_index);
+  r.details.emplace_back("mixing_index_points_error", m.mixing_index_error);
+}
+
 void cell_field(const ChannelGrid& g, const std::vector<double>& c, CaseResult& r) {
   for (int j = 0; j < g.ny(); ++j)
     for (int i = 0; i < g.nx(); ++i) {
@@ -58,6 +72,8 @@ CaseResult run_case(const Scene& s, Method m, const FlowField& flow, bool progre
                  {"lost_walkers", static_cast<double>(res.lost)},
                  {"dt", res.dt}};
     cell_field(g, res.field, r);
+    sweep_details(res.samples, w, p.batches, false, r);
+    r.samples = res.samples;
   } else {
     HybridRunParams p;
     p.hybrid = s.hybrid;
@@ -96,6 +112,8 @@ CaseResult run_case(const Scene& s, Method m, const FlowField& flow, bool progre
                  {"cost_shift_seconds", res.phases.shift},
                  {"cost_sampling_seconds", res.phases.sampling}};
     r.field = res.field;
+    sweep_details(res.slab, w, p.hybrid.batches, true, r);
+    r.samples = res.slab;
   }
   r.cpu_seconds = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   return r;

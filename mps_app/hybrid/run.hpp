@@ -20,7 +20,12 @@ struct CaseResult {
   long long particles_or_cells = 0;   // cells (fvm, fvm2), walkers (mc), particles (hybrid)
   std::vector<std::pair<std::string, double>> details;  // solver iterations, steps, ...
   std::vector<std::array<double, 3>> field;             // x, y, c for the picture
+  OutletSamples samples;  // the outlet samples of hybrid (its slab) and mc (empty for fvm)
 };
+
+// The partitions of the bin sweep in summary.json's details (mixing_index_bins_N, its _error
+// and noise_floor_bins_N): the convergence of the binned measure in the bin count.
+inline const std::vector<int> kSweepBins{100, 200, 400, 800, 1600, 3200, 6400};
 
 class HybridCheckpoints;  // hybrid/checkpoint.hpp: for the methods that march (hybrid, mc)
 

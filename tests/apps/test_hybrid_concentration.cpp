@@ -88,6 +88,43 @@ TEST(HybridMixing, VelocityWeightedSlabSamplesRecoverAKnownProfile) {
   EXPECT_LT(biased.mixing_index, 0.95 * exact);
 }
 
+TEST(HybridMixing, PointSamplesRecoverAThinLayerThatBinsBlur) {
+  // A thin erf layer (delta = 0.003, the outlet's at Pe 1e6) off a bin edge, sampled at random
+  // heights (one per row of 1/400000) with weight u(y): the unbinned measure recovers the continuous flow-weighted M
+  // (quadrature on 200 000 points); 100 bins blur the layer and read M too high; the binned M
+  // approaches the continuous one as the bins shrink below the layer.
+  auto u = [](double y) { return 6.0 * y * (1.0 - y); };
+  auto c = [](double y) { return 0.5 * (1.0 + std::erf((y - 0.5037) / 0.003)); };
+  double wsum = 0, cw = 0, cw2 = 0;
+  const int nq = 200000;
+  for (int q = 0; q < nq; ++q) {
+    const double y = (q + 0.5) / nq;
+    wsum += u(y);
+    cw += u(y) * c(y);
+    cw2 += u(y) * c(y) * c(y);
+  }
+  const double mean = cw / wsum, var = cw2 / wsum - mean * mean;
+  const double exact = 1.0 - std::sqrt(var / (mean * (1.0 - mean)));
+  h::OutletSamples s;
+  h::WalkerRng rng(3, 0);
+  for (int k = 0; k < 400000; ++k) {  // jittered rows, as particles lie
+    const double y = (k + rng.uniform()) / 400000;
+    s.add(y, c(y), k % 10, u(y));
+  }
+  const auto m = h::measure_points(s, 10);
+  EXPECT_NEAR(m.mixing_index, exact, 0.01 * exact);
+  EXPECT_NEAR(m.mean, mean, 1e-3);
+  EXPECT_GT(m.mixing_index_error, 0.0);
+  EXPECT_LT(m.mixing_index_error, 0.01 * exact);
+  const auto sweep = h::bin_sweep(s, 0.0, 1.0, {100, 400, 3200}, 10);
+  ASSERT_EQ(sweep.size(), 3u);
+  EXPECT_EQ(sweep[0].bins, 100);
+  EXPECT_GT(sweep[0].measures.mixing_index, 1.2 * exact);  // the partition's blur
+  EXPECT_NEAR(sweep[2].measures.mixing_index, exact, 0.03 * exact);
+  EXPECT_LT(std::abs(sweep[2].measures.mixing_index - exact),
+            std::abs(sweep[1].measures.mixing_index - exact));
+}
+
 TEST(HybridMixing, LimitersAreTvdAndSecondOrder) {
   for (auto l : {h::Limiter::minmod, h::Limiter::van_leer, h::Limiter::superbee}) {
     EXPECT_DOUBLE_EQ(h::limit(l, 1.0), 1.0) << h::to_string(l);
