@@ -32,7 +32,11 @@ def read(paths):
             r["clock"] = "cpu" if r.get("cpu_seconds") else "wall"
             r["secs"] = float(r["cpu_seconds"]) if r.get("cpu_seconds") else r["seconds"]
             r["run"] = p
-            rows[(r["method"], r["pe"], r["grid_resolution"], r["particles_per_width"], r["fine"])] = r
+            # The outlet partition (session 13 on: rows on 1600 bins, from scripts/mixing_bins.py);
+            # rows on different partitions are separate cases, each against MC on its own.
+            r["bins"] = r.get("outlet_bins") or "100"
+            rows[(r["method"], r["pe"], r["grid_resolution"], r["particles_per_width"], r["fine"],
+                  r["bins"])] = r
             every.append(r)
     return list(rows.values()), every
 
@@ -51,6 +55,8 @@ def walkers(r):
 
 
 def label(r):
+    if r["bins"] != "100":
+        return f"{r['method']}, {r['bins']} outlet bins (s13; the others: 100)"
     if r["method"] == "hybrid" and FINAL in os.path.basename(r["run"]):
         return "hybrid, lane start (s10): w/16 at 1e2-1e3, lanes w/48, w/160, w/768 at 1e4-1e6"
     if r["method"] == "mc" and (FINAL in os.path.basename(r["run"]) or MORE_MC in os.path.basename(r["run"])):
@@ -67,10 +73,14 @@ def label(r):
 def short(r):
     """A point's name on the cost chart (the long labels overlap there)."""
     s10 = " s10" if FINAL in os.path.basename(r["run"]) else ""
+    if r["bins"] != "100":
+        s10 = f" s13 {r['bins']} bins"
     if r["method"] == "hybrid" and r["fine"]:
         return f"hybrid{s10} w/{r['fine']} lanes"
     if r["method"] == "hybrid":
         return f"hybrid{s10} w/{r['particles_per_width']}"
+    if r["method"] == "mc" and r["bins"] != "100":
+        return f"mc{s10}, {walkers(r)} walkers"
     if r["method"] == "mc" and MORE_MC in os.path.basename(r["run"]):
         return f"mc s11 grid {r['grid_resolution']}, {walkers(r)} walkers"
     if r["method"] == "mc":
@@ -84,11 +94,11 @@ REF_GRID = 16
 
 
 def reference(rows):
-    """MC on the reference grid per Pe: (M, standard error, grid)."""
+    """MC on the reference grid per Pe and partition: (M, standard error, grid)."""
     ref = {}
     for r in rows:
         if r["method"] == "mc" and int(r["grid_resolution"]) == REF_GRID:
-            ref[r["pe"]] = (r["mixing_index"], r["mixing_index_error"], REF_GRID)
+            ref[(r["pe"], r["bins"])] = (r["mixing_index"], r["mixing_index_error"], REF_GRID)
     return ref
 
 
@@ -129,16 +139,17 @@ def main():
     ref = reference(rows)
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
     for ax, pe in zip(axes, (1e4, 1e6)):
-        if pe not in ref:
+        if (pe, "100") not in ref:
             continue
-        mref, eref, _ = ref[pe]
+        mref, eref, _ = ref[(pe, "100")]
         for name, g in sorted(groups.items()):
             for r in g:
-                if r["pe"] != pe:
+                if r["pe"] != pe or (pe, r["bins"]) not in ref:
                     continue
-                dev = abs(r["mixing_index"] - mref) / mref
-                if r["method"] == "mc" and int(r["grid_resolution"]) == ref[pe][2]:
-                    dev = max(r["mixing_index_error"] / mref, 1e-4)  # the reference: its standard error
+                mr = ref[(pe, r["bins"])][0]
+                dev = abs(r["mixing_index"] - mr) / mr
+                if r["method"] == "mc" and int(r["grid_resolution"]) == REF_GRID:
+                    dev = max(r["mixing_index_error"] / mr, 1e-4)  # the reference: its standard error
                 ax.plot(r["secs"], max(dev, 1e-4), "s" if r["fine"] else "o",
                         color=style.get(r["method"], "gray"))
                 ax.annotate(short(r) + (" (wall s)" if r["clock"] == "wall" else ""),
@@ -148,7 +159,7 @@ def main():
         ax.set_yscale("log")
         ax.set_xlabel("seconds, 1 thread (CPU; wall before session 7)")
         ax.set_ylabel("|M - M_mc| / M_mc  (mc: its standard error)")
-        ax.set_title(f"Pe = {pe:g}, M_mc = {mref:.4f} ± {eref:.4f}")
+        ax.set_title(f"Pe = {pe:g}, M_mc = {mref:.4f} ± {eref:.4f} (100 bins; s13 rows against MC on theirs)")
         ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "mixing_cost.png"), dpi=130)
@@ -178,11 +189,11 @@ def main():
     # CPU time over MC's of the same run only (seconds of runs at other loads do not compare).
     # (Every run's MC, also where a later run measured the same case again.)
     secs_mc = {(r["run"], r["pe"]): r["secs"] for r in every
-               if r["method"] == "mc" and int(r["grid_resolution"]) == ref.get(r["pe"], (0, 0, -1))[2]}
+               if r["method"] == "mc" and int(r["grid_resolution"]) == REF_GRID and (r["pe"], r["bins"]) in ref}
     order = {"mc": 0, "hybrid": 1, "fvm2": 2, "fvm": 3}
     for r in sorted(rows, key=lambda r: (r["pe"], order.get(r["method"], 9), int(r["grid_resolution"]),
                                          int(r["particles_per_width"] or 0), int(r["fine"] or 0))):
-        mref = ref.get(r["pe"], (float("nan"),))[0]
+        mref = ref.get((r["pe"], r["bins"]), (float("nan"),))[0]
         dev = (r["mixing_index"] - mref) / mref
         ppw = r['particles_per_width'] or '-'
         if r["fine"]:
