@@ -6,7 +6,7 @@ mixing_index_bins_N, and for the hybrid mixing_index_points; outlet_samples.bin 
 with --samples) and writes
   CSV_OUT            one row per run and partition (bins = N, or "points" for the unbinned
                      hybrid measure): M, its standard error, the noise floor, the outlet mean
-  PNG_OUT            M against the bin count per run (points as a dashed line)
+  PNG_OUT            M over its 6400-bin value against the bin count per run (star: unbinned)
 and prints, from the raw samples, where the layer sits (c = 1/2 on 6400 bins).
 A run given as LABEL=DIR:first=N is re-measured here from the first N raw samples (MC: the
 first N walkers, since walker k draws stream k; mixing.cpp's estimator re-implemented, checked
@@ -132,14 +132,17 @@ def main():
                           "cpu_seconds": f"{s['cpu_seconds']:.3f}"})
         m = [det[f"mixing_index_bins_{n}"] for n in sweep]
         e = [det[f"mixing_index_bins_{n}_error"] for n in sweep]
-        line = ax.errorbar(sweep, m, yerr=e, marker="o", ms=4, capsize=3, label=label)
+        ref = m[-1]  # the finest partition: the curves are M over it (1 = converged)
+        line = ax.errorbar(sweep, [v / ref for v in m], yerr=[v / ref for v in e], marker="o", ms=4,
+                           capsize=3, label=label)
         if "mixing_index_points" in det:
             rows.append({"run": label, "method": s["method"], "pe": s["pe"], "bins": "points",
                          "mixing_index": det["mixing_index_points"],
                          "mixing_index_error": det["mixing_index_points_error"],
                          "noise_floor": 0.0, "mean": s["mean"], "samples": s["samples"],
                          "cpu_seconds": s["cpu_seconds"]})
-            ax.axhline(det["mixing_index_points"], color=line[0].get_color(), ls="--", lw=1)
+            ax.plot(sweep[-1] * 1.3, det["mixing_index_points"] / ref, "*", ms=9,
+                    color=line[0].get_color())
         bin_path = os.path.join(d, "outlet_samples.bin")
         if os.path.exists(bin_path):
             yi = layer_position(*read_samples(bin_path))
@@ -156,10 +159,9 @@ def main():
             wr.writeheader()
             wr.writerows(study)
     ax.set_xscale("log", base=2)
-    ax.set_yscale("log")
     ax.set_xlabel("equal bins across the outlet")
-    ax.set_ylabel("mixing index M (MC: noise floor subtracted)")
-    ax.set_title("The binned outlet measure against the partition (dashed: hybrid unbinned)")
+    ax.set_ylabel("M / M on 6400 bins (MC: noise floor subtracted)")
+    ax.set_title("The binned outlet measure against the partition (star: hybrid unbinned)")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     fig.tight_layout()
