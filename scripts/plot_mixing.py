@@ -157,9 +157,10 @@ def main():
         ax.axhline(0.05, color="gray", ls=":", lw=1)
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("seconds, 1 thread (CPU; wall before session 7)")
+        ax.set_xlabel("CPU seconds, 1 thread (s13: 2 threads, both counted; wall before session 7)")
         ax.set_ylabel("|M - M_mc| / M_mc  (mc: its standard error)")
-        ax.set_title(f"Pe = {pe:g}, M_mc = {mref:.4f} ± {eref:.4f} (100 bins; s13 rows against MC on theirs)")
+        ax.set_title(f"Pe = {pe:g}, M_mc = {mref:.4f} ± {eref:.4f} (100 bins)\n"
+                     "(s13 rows against MC on 1600 bins)", fontsize=9)
         ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "mixing_cost.png"), dpi=130)
