@@ -82,7 +82,7 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
     AngleResult a;
     a.angle = period * k / s.qs_angles;
     TankState st;
-    prepare(s, st, a.angle, s.qs_lattice_offset);
+    prepare(s, st, a.angle, quasi_static_fill(s));
     if (k == 0) {
       write_obj(o.out + "/tank.obj", st.geometry.walls);
       pp::write_walls_vtu<3>(o.out + "/tank_walls.vtu", st.geometry.walls);

@@ -50,6 +50,12 @@ void open_ring_csv(std::ofstream& ring, const std::string& path, long first) {
 }  // namespace
 
 void prepare(const Scene& s, TankState& st, double angle, double lattice_offset) {
+  FillRule fill;
+  fill.offset = lattice_offset;
+  prepare(s, st, angle, fill);
+}
+
+void prepare(const Scene& s, TankState& st, double angle, const FillRule& fill) {
   s.validate();
   build_tank(s, st.geometry);
   if (angle != 0.0) st.geometry.advance(angle / s.omega());
@@ -58,7 +64,7 @@ void prepare(const Scene& s, TankState& st, double angle, double lattice_offset)
   st.dt = s.courant * st.spacing / tip_speed;
   st.steps_per_revolution = static_cast<int>(std::ceil(1.0 / (s.speed * st.dt)));
   st.dt = 1.0 / (s.speed * st.steps_per_revolution);  // a whole number of steps per revolution
-  st.position = fill_liquid(st.geometry, st.spacing, 0.5 * st.spacing, lattice_offset);
+  st.position = fill_tank(st.geometry, st.spacing, fill);
   st.velocity.assign(st.position.size(), pp::Vec<3>::Zero());
   st.pressure.assign(st.position.size(), 0.0);
 }

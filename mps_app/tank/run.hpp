@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "flow/projection.hpp"
+#include "tank/fill.hpp"
 #include "tank/geometry.hpp"
 #include "tank/scene.hpp"
 #include "tank/torque.hpp"
@@ -34,6 +35,8 @@ struct TankState {
 // turned by `angle` (rad) before the fill (the frozen-rotor evaluation's angles).
 // lattice_offset: fill_liquid's (the moving run keeps 0.5).
 void prepare(const Scene& s, TankState& state, double angle = 0.0, double lattice_offset = 0.5);
+// The same with the fill's rule (tank/fill.hpp: the quasi-static run's quasi_static_fill(s)).
+void prepare(const Scene& s, TankState& state, double angle, const FillRule& fill);
 
 // The flow solver's parameters of the moving run (the quasi-static one changes a few).
 flow::FlowParams<3> flow_params(const Scene& s, const TankState& state);

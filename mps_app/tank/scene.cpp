@@ -119,6 +119,10 @@ void Scene::validate() const {
           "1 to quasi_static.max_steps");
   require(qs_tolerance > 0 && qs_tolerance < 1, "quasi_static.tolerance", qs_tolerance, "(0, 1)");
   require(qs_lattice_offset >= 0 && qs_lattice_offset < 1, "quasi_static.lattice_offset", qs_lattice_offset, "[0, 1)");
+  if (qs_fill != "conforming" && qs_fill != "lattice")
+    throw Error("tank: quasi_static.fill = '" + qs_fill + "' is not one of conforming, lattice");
+  require(qs_fill_min_spacing >= 0.3 && qs_fill_min_spacing <= 0.95, "quasi_static.fill_min_spacing",
+          qs_fill_min_spacing, "[0.3, 0.95] l0");
   require(vtu_per_revolution >= 0 && vtu_per_revolution <= 1000, "output.vtu_per_revolution",
           vtu_per_revolution, "0 to 1000");
   // The thinnest gap must hold fluid particles: between the blade tip and the baffles.
@@ -178,6 +182,8 @@ Scene from_toml(TomlScene& t) {
   t.read("quasi_static", "min_steps", s.qs_min_steps);
   t.read("quasi_static", "tolerance", s.qs_tolerance);
   t.read("quasi_static", "lattice_offset", s.qs_lattice_offset);
+  t.read("quasi_static", "fill", s.qs_fill);
+  t.read("quasi_static", "fill_min_spacing", s.qs_fill_min_spacing);
   t.read("output", "vtu_per_revolution", s.vtu_per_revolution);
   t.finish();
   try {

@@ -79,6 +79,13 @@ struct Scene {
   // baffles' mid-planes on lattice planes; 0.5 (the moving run's) left a 1.33 l0 void beside
   // every baffle at 3e4, where a mode grew 15 % a step (docs/tank.md, session 9).
   double qs_lattice_offset = 0.0;
+  // Session 10 (tank/fill.hpp): "conforming" places each lattice column's particles evenly
+  // between the horizontal faces over it and moves those near a vertical face out to l0/2
+  // (first row 0.5-0.9 l0 from every face); "lattice" keeps fill_liquid's (a 1-1.5 l0 void over
+  // faces just below a lattice plane: the disk's upper face at 3e4). fill_min_spacing (in l0):
+  // a moved particle closer than this to another is removed.
+  std::string qs_fill = "conforming";
+  double qs_fill_min_spacing = 0.6;
   // [output]
   int vtu_per_revolution = 4;  // VTU frames per revolution, 0 = none
 

@@ -107,6 +107,12 @@ TEST(TankScene, QuasiStaticKeysAreReadAndRefusedWithTheirKey) {
   EXPECT_NE(refusal("[quasi_static]\nstep = 3\n").find("quasi_static.step"), std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\nlattice_offset = 1.5\n").find("quasi_static.lattice_offset"), std::string::npos);
   EXPECT_DOUBLE_EQ(tank::parse_scene("[quasi_static]\nlattice_offset = 0.5\n", "t.toml").qs_lattice_offset, 0.5);
+  // The session-10 fill (tank/fill.hpp).
+  EXPECT_EQ(tank::Scene{}.qs_fill, "conforming");
+  EXPECT_EQ(tank::parse_scene("[quasi_static]\nfill = \"lattice\"\n", "t.toml").qs_fill, "lattice");
+  EXPECT_NE(refusal("[quasi_static]\nfill = \"hex\"\n").find("quasi_static.fill"), std::string::npos);
+  EXPECT_NE(refusal("[quasi_static]\nfill_min_spacing = 0.1\n").find("quasi_static.fill_min_spacing"), std::string::npos);
+  EXPECT_NE(refusal("[quasi_static]\nfill_min_spacing = 1.0\n").find("quasi_static.fill_min_spacing"), std::string::npos);
 }
 
 TEST(TankScene, SymmetryPeriodIsThatOfBladesAndBaffles) {
