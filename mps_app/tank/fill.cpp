@@ -22,7 +22,7 @@ class PointHash {
   void add(const V3& x) {
     cells_[key(cell(x[0]), cell(x[1]), cell(x[2]))].push_back(x);
   }
-  // The nearest point within r of x, or nullptr.
+  // Whether a point lies within r of x.
   bool any_within(const V3& x, double r) const {
     const long cx = cell(x[0]), cy = cell(x[1]), cz = cell(x[2]);
     for (long i = cx - 1; i <= cx + 1; ++i)
@@ -125,8 +125,8 @@ std::vector<pp::Vec<3>> fill_conforming(const TankGeometry& g, double l0, const 
     }
   // Kept as placed: the particles at least `clearance` from every wall. The others, nearest
   // the wall last, are moved out along the wall's normal to `clearance` (or up to 0.9 l0, in
-  // steps of 0.1 l0) and kept at the first distance where they are clear of every wall and at
-  // least min_spacing from every particle kept so far.
+  // steps of 0.1 l0, and up to l0/2 along the wall) and kept at the first place where they are
+  // clear of every wall and far enough from every particle kept so far.
   std::vector<V3> kept;
   std::vector<std::pair<double, V3>> near;
   kept.reserve(placed.size());

@@ -13,7 +13,9 @@
 // faces. Particles still closer than `clearance` to a wall (the vertical faces: tank wall,
 // baffles, blade sides, hub, shaft, the disk's rim) are moved along that wall's normal out to
 // `clearance` instead of being removed, unless that brings them within `min_spacing` of a
-// particle already placed (then they are removed, as before).
+// particle already placed; such a one is tried up to 0.9 l0 out and l0/2 along the wall (then
+// keeping min_spacing + 0.1 l0: it fills a hole, not a row) and removed if nothing fits. A
+// plate thinner than l0 (the disk) gets one such candidate per column beside its rim.
 #include <string>
 #include <vector>
 
