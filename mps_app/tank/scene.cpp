@@ -124,6 +124,10 @@ void Scene::validate() const {
   require(qs_anderson_depth >= 1 && qs_anderson_depth <= 200, "quasi_static.anderson_depth", qs_anderson_depth, "1 to 200");
   require(qs_residual_tolerance > 0 && qs_residual_tolerance < 1, "quasi_static.residual_tolerance",
           qs_residual_tolerance, "(0, 1)");
+  if (qs_fill != "conforming" && qs_fill != "lattice")
+    throw Error("tank: quasi_static.fill = '" + qs_fill + "' is not one of conforming, lattice");
+  require(qs_fill_min_spacing >= 0.3 && qs_fill_min_spacing <= 0.95, "quasi_static.fill_min_spacing",
+          qs_fill_min_spacing, "[0.3, 0.95] l0");
   require(vtu_per_revolution >= 0 && vtu_per_revolution <= 1000, "output.vtu_per_revolution",
           vtu_per_revolution, "0 to 1000");
   // The thinnest gap must hold fluid particles: between the blade tip and the baffles.
@@ -186,6 +190,8 @@ Scene from_toml(TomlScene& t) {
   t.read("quasi_static", "acceleration", s.qs_acceleration);
   t.read("quasi_static", "anderson_depth", s.qs_anderson_depth);
   t.read("quasi_static", "residual_tolerance", s.qs_residual_tolerance);
+  t.read("quasi_static", "fill", s.qs_fill);
+  t.read("quasi_static", "fill_min_spacing", s.qs_fill_min_spacing);
   t.read("output", "vtu_per_revolution", s.vtu_per_revolution);
   t.finish();
   try {

@@ -88,6 +88,13 @@ struct Scene {
   std::string qs_acceleration = "none";
   int qs_anderson_depth = 20;
   double qs_residual_tolerance = 1e-6;
+  // Session 10 (tank/fill.hpp): "conforming" places each lattice column's particles evenly
+  // between the horizontal faces over it and moves those near a vertical face out to l0/2
+  // (first row 0.5-0.9 l0 from every face); "lattice" keeps fill_liquid's (a 1-1.5 l0 void over
+  // faces just below a lattice plane: the disk's upper face at 3e4). fill_min_spacing (in l0):
+  // a moved particle closer than this to another is removed.
+  std::string qs_fill = "conforming";
+  double qs_fill_min_spacing = 0.6;
   // [output]
   int vtu_per_revolution = 4;  // VTU frames per revolution, 0 = none
 

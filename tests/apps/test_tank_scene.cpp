@@ -114,6 +114,12 @@ TEST(TankScene, QuasiStaticKeysAreReadAndRefusedWithTheirKey) {
   EXPECT_NE(refusal("[quasi_static]\nanderson_depth = 0\n").find("quasi_static.anderson_depth"), std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\nresidual_tolerance = 2.0\n").find("quasi_static.residual_tolerance"),
             std::string::npos);
+  // The session-10 fill (tank/fill.hpp).
+  EXPECT_EQ(tank::Scene{}.qs_fill, "conforming");
+  EXPECT_EQ(tank::parse_scene("[quasi_static]\nfill = \"lattice\"\n", "t.toml").qs_fill, "lattice");
+  EXPECT_NE(refusal("[quasi_static]\nfill = \"hex\"\n").find("quasi_static.fill"), std::string::npos);
+  EXPECT_NE(refusal("[quasi_static]\nfill_min_spacing = 0.1\n").find("quasi_static.fill_min_spacing"), std::string::npos);
+  EXPECT_NE(refusal("[quasi_static]\nfill_min_spacing = 1.0\n").find("quasi_static.fill_min_spacing"), std::string::npos);
 }
 
 TEST(TankScene, SymmetryPeriodIsThatOfBladesAndBaffles) {
