@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "temp_dir.hpp"
 #include "common/resources.hpp"
 #include "dam_break/memory.hpp"
 #include "dam_break/run.hpp"
@@ -41,7 +42,7 @@ TEST(Resources, EstimateGrowsLinearlyWithTheParticles) {
 }
 
 TEST(Resources, DamBreakRefusesToStartBeyondTheMemoryLimit) {
-  const auto out = std::filesystem::temp_directory_path() / "pamg_memory_refusal";
+  const auto out = test_temp_dir("pamg_memory_refusal");
   std::filesystem::remove_all(out);
   db::Scene s;
   s.fluid_particles = 200'000;
@@ -54,4 +55,5 @@ TEST(Resources, DamBreakRefusesToStartBeyondTheMemoryLimit) {
   EXPECT_NE(m.find("0.05 GB available"), std::string::npos) << m;
   EXPECT_NE(m.find("particles"), std::string::npos) << m;
   EXPECT_FALSE(std::filesystem::exists(out / "front.csv"));  // refused before anything ran
+  std::filesystem::remove_all(out);
 }

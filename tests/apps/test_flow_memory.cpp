@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "temp_dir.hpp"
 #include "flow/memory.hpp"
 #include "pamg/error.hpp"
 #include "hybrid/particle_solver.hpp"
@@ -42,7 +43,7 @@ TEST(FlowMemory, UnknownForADirectSolverAndRefusesBadArguments) {
 }
 
 TEST(FlowMemory, TankRefusesToStartBeyondTheMemoryLimit) {
-  const auto out = std::filesystem::temp_directory_path() / "pamg_tank_memory_refusal";
+  const auto out = test_temp_dir("pamg_tank_memory_refusal");
   std::filesystem::remove_all(out);
   pamg::mps::tank::Scene s;
   s.particles = 200'000;
@@ -54,6 +55,7 @@ TEST(FlowMemory, TankRefusesToStartBeyondTheMemoryLimit) {
   EXPECT_NE(m.find("needs an estimated"), std::string::npos) << m;
   EXPECT_NE(m.find("the tank with"), std::string::npos) << m;
   EXPECT_FALSE(std::filesystem::exists(out / "torque.csv"));  // refused before a step
+  std::filesystem::remove_all(out);
 }
 
 TEST(FlowMemory, HybridRefusesParticlesBeyondTheMemoryLimit) {

@@ -57,7 +57,9 @@ TEST(HybridGraded, LanesTileTheInletFineAroundTheMiddle) {
     const auto& mirror = lanes[lanes.size() - 1 - m];
     EXPECT_NEAR(mirror.y, w - lanes[m].y, 1e-12);
     EXPECT_NEAR(mirror.l, lanes[m].l, 1e-12);
-    if (std::abs(lanes[m].y - 0.5 * w) < band) EXPECT_NEAR(lanes[m].l, lmin, 1e-12);
+    if (std::abs(lanes[m].y - 0.5 * w) < band) {
+      EXPECT_NEAR(lanes[m].l, lmin, 1e-12);
+    }
     EXPECT_GE(lanes[m].l, lmin * (1 - 1e-12));
     EXPECT_LE(lanes[m].l, 1.5 * lmax);
     if (m > 0) {

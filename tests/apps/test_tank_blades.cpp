@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "temp_dir.hpp"
 #include "pamg/io.hpp"
 #include "tank/balance.hpp"
 #include "tank/diagnostics.hpp"
@@ -57,7 +58,7 @@ TEST(TankBlades, TheStepSeesTheWallsAtItsStartAndABladeNeverOverrunsTheLiquidMov
     ++calls;
     return tank::StepReport{};
   };
-  const auto dir = std::filesystem::temp_directory_path() / "pamg_tank_blades_test";
+  const auto dir = test_temp_dir("pamg_tank_blades_test");
   std::filesystem::remove_all(dir);
   const auto res = tank::drive(s, st, rigid, {dir.string(), false, false});
   EXPECT_EQ(calls, res.steps);
@@ -115,7 +116,7 @@ TEST(TankBlades, DumpedSystemsReadBackAndTheTorqueBalanceFindsTheRunsLastTorque)
   s.particles = 3000;
   s.revolutions = 0.05;
   s.vtu_per_revolution = 0;
-  const auto dir = std::filesystem::temp_directory_path() / "pamg_tank_dump_test";
+  const auto dir = test_temp_dir("pamg_tank_dump_test");
   std::filesystem::remove_all(dir);
   tank::RunOptions o;
   o.out = dir.string();

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "temp_dir.hpp"
 #include "pamg/particles/mirrors.hpp"
 #include "tank/geometry.hpp"
 
@@ -135,7 +136,7 @@ TEST(TankGeometry, LiquidFillHasTheLiquidVolume) {
 TEST(TankGeometry, ObjAndVtuExportReadBack) {
   tank::TankGeometry g;
   tank::build_tank(tank::Scene{}, g);
-  const auto dir = std::filesystem::temp_directory_path() / "pamg_tank_geometry_test";
+  const auto dir = test_temp_dir("pamg_tank_geometry_test");
   std::filesystem::create_directories(dir);
   tank::write_obj((dir / "tank.obj").string(), g.walls);
   const auto back = pp::read_obj<3>((dir / "tank.obj").string());

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <string>
 
+#include "temp_dir.hpp"
 #include "flow/frozen.hpp"
 #include "pamg/error.hpp"
 #include "tank/control_torque.hpp"
@@ -69,7 +70,7 @@ TEST(TankQuasiStatic, TinyRunWritesTheRunsColumnsAndKeys) {
   s.qs_angles = 2;
   s.qs_max_steps = 3;
   s.qs_min_steps = 1;
-  const auto dir = std::filesystem::temp_directory_path() / "pamg_tank_quasi_static_test";
+  const auto dir = test_temp_dir("pamg_tank_quasi_static_test");
   std::filesystem::remove_all(dir);
   tank::run(s, {dir.string(), false, false});
   std::ifstream csv(dir / "torque.csv");

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <string>
 
+#include "temp_dir.hpp"
 #include "pamg/error.hpp"
 #include "tank/driver.hpp"
 #include "tank/run.hpp"
@@ -51,7 +52,7 @@ TEST(TankRun, CoarseRunGivesAFinitePositiveTorque) {
   s.particles = 3000;
   s.revolutions = 0.1;
   s.vtu_per_revolution = 0;
-  const auto dir = std::filesystem::temp_directory_path() / "pamg_tank_run_test";
+  const auto dir = test_temp_dir("pamg_tank_run_test");
   std::filesystem::remove_all(dir);
   tank::run(s, {dir.string(), false, false});
   for (const char* f : {"tank.obj", "tank_walls.vtu", "torque.csv", "summary.json", "liquid_final.csv"})
@@ -84,7 +85,7 @@ TEST(TankRun, DriverStopsOnASteadyTorqueAndWritesItsOutputs) {
     ++calls;
     return tank::StepReport{3, 0.0, 6, 0.0};
   };
-  const auto dir = std::filesystem::temp_directory_path() / "pamg_tank_driver_test";
+  const auto dir = test_temp_dir("pamg_tank_driver_test");
   std::filesystem::remove_all(dir);
   const auto r = tank::drive(s, st, still, {dir.string(), false});
   EXPECT_EQ(calls, r.steps);
