@@ -1,6 +1,7 @@
 #pragma once
 // Matrices shared by several test files.
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -48,6 +49,35 @@ inline CsrMatrix neumann_laplacian(index_t nx) {
     a.val[diag] = -off;
   }
   return a;
+}
+
+// A symmetric M-matrix with random couplings -u^3 (u uniform in [u_min, 1]: weights spread
+// over many decades), three a row (the first to row i + 1 when `chain`), nonnegative row sums:
+// an excess on every `excess_every`-th row (a "Dirichlet" part), zero row sums elsewhere.
+struct RandomMMatrix {
+  double u_min = 0.001;
+  bool chain = false;
+  index_t excess_every = 7;
+  double excess = 0.3;
+};
+inline CsrMatrix random_m_matrix(index_t n, std::uint64_t seed, const RandomMMatrix& o = {}) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<index_t> pick(0, n - 1);
+  std::uniform_real_distribution<double> u(o.u_min, 1.0);
+  std::vector<index_t> ri, ci;
+  std::vector<double> v, rowsum(n, 0.0);
+  for (index_t i = 0; i < n; ++i)
+    for (int e = 0; e < 3; ++e) {
+      const index_t j = (o.chain && e == 0 && i + 1 < n) ? i + 1 : pick(rng);
+      if (j == i) continue;
+      const double w = -std::pow(u(rng), 3);
+      ri.push_back(i), ci.push_back(j), v.push_back(w);
+      ri.push_back(j), ci.push_back(i), v.push_back(w);
+      rowsum[i] -= w, rowsum[j] -= w;
+    }
+  for (index_t i = 0; i < n; ++i)
+    ri.push_back(i), ci.push_back(i), v.push_back(rowsum[i] + (i % o.excess_every == 0 ? o.excess : 0.0));
+  return from_triplets(n, n, ri, ci, v, Duplicates::sum);
 }
 
 }  // namespace pamg::testing

@@ -16,28 +16,14 @@
 #include "pamg/quality_aggregation.hpp"
 #include "pamg/solver.hpp"
 
+#include "problems.hpp"
+
 namespace {
 
-// A symmetric M-matrix with random weights spread over 6 decades: nonnegative row sums, a
-// positive excess on every 5th row.
+// Random M-matrices over 6 decades with a chain through the rows, excess on every 5th row.
 pamg::CsrMatrix random_m_matrix(pamg::index_t n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<pamg::index_t> pick(0, n - 1);
-  std::uniform_real_distribution<double> u(0.01, 1.0);
-  std::vector<pamg::index_t> ri, ci;
-  std::vector<double> v, rowsum(n, 0.0);
-  for (pamg::index_t i = 0; i < n; ++i)
-    for (int e = 0; e < 3; ++e) {
-      const pamg::index_t j = (e == 0 && i + 1 < n) ? i + 1 : pick(rng);  // a chain, and more
-      if (j == i) continue;
-      const double w = -std::pow(u(rng), 3);
-      ri.push_back(i), ci.push_back(j), v.push_back(w);
-      ri.push_back(j), ci.push_back(i), v.push_back(w);
-      rowsum[i] -= w, rowsum[j] -= w;
-    }
-  for (pamg::index_t i = 0; i < n; ++i)
-    ri.push_back(i), ci.push_back(i), v.push_back(rowsum[i] + (i % 5 == 0 ? 0.2 : 0.0));
-  return pamg::from_triplets(n, n, ri, ci, v, pamg::Duplicates::sum);
+  return pamg::testing::random_m_matrix(
+      n, seed, {.u_min = 0.01, .chain = true, .excess_every = 5, .excess = 0.2});
 }
 
 // mu(G) from its definition, independently of the library's quotient construction:

@@ -137,7 +137,9 @@ TEST(LineSmoother, FusedResidualAfterALineSweepIsTheUnfusedOne) {
       if (unfused == 1) setenv("PAMG_UNFUSED_CYCLE", "1", 1);
       pamg::KCycle cycle(h, cp);
       unsetenv("PAMG_UNFUSED_CYCLE");
-      if (unfused == 0) EXPECT_GT(cycle.restricted_bytes(0), 0.0) << "single " << single;
+      if (unfused == 0) {
+        EXPECT_GT(cycle.restricted_bytes(0), 0.0) << "single " << single;
+      }
       z[unfused].assign(a.rows, 0.0);
       cycle.apply(r, z[unfused]);
     }

@@ -12,28 +12,13 @@
 #include "pamg/hierarchy.hpp"
 #include "pamg/quality_aggregation.hpp"
 
+#include "problems.hpp"
+
 namespace {
 
-// A symmetric M-matrix with random weights: nonnegative row sums, some rows with a positive
-// excess (a "Dirichlet" part), the rest with zero row sums.
+// Random M-matrices over 9 decades, excess on every 7th row (problems.hpp's defaults).
 pamg::CsrMatrix random_m_matrix(pamg::index_t n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<pamg::index_t> pick(0, n - 1);
-  std::uniform_real_distribution<double> u(0.001, 1.0);
-  std::vector<pamg::index_t> ri, ci;
-  std::vector<double> v, rowsum(n, 0.0);
-  for (pamg::index_t i = 0; i < n; ++i)
-    for (int e = 0; e < 3; ++e) {
-      const pamg::index_t j = pick(rng);
-      if (j == i) continue;
-      const double w = -std::pow(u(rng), 3);  // weights spread over 9 decades
-      ri.push_back(i), ci.push_back(j), v.push_back(w);
-      ri.push_back(j), ci.push_back(i), v.push_back(w);
-      rowsum[i] -= w, rowsum[j] -= w;
-    }
-  for (pamg::index_t i = 0; i < n; ++i)
-    ri.push_back(i), ci.push_back(i), v.push_back(rowsum[i] + (i % 7 == 0 ? 0.3 : 0.0));
-  return pamg::from_triplets(n, n, ri, ci, v, pamg::Duplicates::sum);
+  return pamg::testing::random_m_matrix(n, seed);
 }
 
 double entry(const pamg::CsrView& a, pamg::index_t i, pamg::index_t j) {
