@@ -30,6 +30,8 @@ FlowSolver<D>::FlowSolver(const pp::Walls<D>& walls, const FlowParams<D>& params
   if (!(params.spacing > 0.0)) throw Error("flow: spacing must be positive");
   if (!(params.dt > 0.0)) throw Error("flow: dt must be positive");
   if (!(params.rho > 0.0) || !(params.nu >= 0.0)) throw Error("flow: rho > 0 and nu >= 0 required");
+  if (!(params.pressure_keep >= 0.0 && params.pressure_keep <= 1.0))
+    throw Error("flow: pressure_keep must be in [0, 1], got " + std::to_string(params.pressure_keep));
   mirrors_.set_line_of_sight(params.line_of_sight);
   reset_particles(std::move(x), std::move(u));
   if (!(params.density_relaxation >= 0.0 && params.density_relaxation <= 1.0))
@@ -142,7 +144,7 @@ FlowStepInfo FlowSolver<D>::step() {
     gradp_old.assign(all.size(), Vec<D>::Zero());
     pp::lsmps_gradient<D>(nbr, c, pall, gradp_old);
     for (std::size_t i = 0; i < un; ++i)
-      if (prescribed_.empty() || !prescribed_[i]) ustar[i] -= (dt / P.rho) * gradp_old[i];
+      if (prescribed_.empty() || !prescribed_[i]) ustar[i] -= (P.pressure_keep * dt / P.rho) * gradp_old[i];
   }
   if (P.nu > 0.0) {
     // Per component: u_m = f u_s + b. No-slip: f = -1, b = 2 u_w. Slip: the diagonal of the
@@ -208,7 +210,7 @@ FlowStepInfo FlowSolver<D>::step() {
       if (surface_[si] && outward[si].norm() > 0.0) depth_force = std::max(0.0, -P.gravity.dot(outward[si].normalized()));
       rhs[si] = sol[si] = P.rho * depth_force * 0.5 * l0;
       if (!surface_[si] && !outlet_p_.empty()) rhs[si] = sol[si] = outlet_p_[si];
-      if (P.incremental) rhs[si] = sol[si] = rhs[si] - p_[si];  // the increment to the fixed value
+      if (P.incremental) rhs[si] = sol[si] = rhs[si] - P.pressure_keep * p_[si];  // the increment to the fixed value
       continue;
     }
     double div = 0.0;
@@ -258,7 +260,7 @@ FlowStepInfo FlowSolver<D>::step() {
   info.ppe_iterations = rep.iterations;
   const std::vector<double> phi = sol;
   if (P.incremental)
-    for (std::size_t i = 0; i < un; ++i) p_[i] += phi[i];
+    for (std::size_t i = 0; i < un; ++i) p_[i] = P.pressure_keep * p_[i] + phi[i];
   else
     p_ = sol;
   info.ppe_seconds = since(t_ppe);

@@ -81,6 +81,16 @@ struct FlowParams {
                                  // took most of a broadside plate's pressure (docs/tank.md).
                                  // The increment's mirrors are plain Neumann: wall_pressure
                                  // does not apply to it
+  double pressure_keep = 1.0;     // incremental only: the fraction theta of p^n the step keeps
+                                 // (p^{n+1} = theta p^n + phi, the predictor takes theta grad p^n).
+                                 // 1: the plain incremental step, whose fixed point is the
+                                 // unstabilised collocated Stokes system (div u = 0 exactly); 0:
+                                 // the plain projection. In between, its fixed point has
+                                 // div u = (1 - theta) dt/rho (L - D G) p: a pressure-stabilised
+                                 // (Brezzi-Pitkaranta-like) Stokes system, the wide Laplacian
+                                 // minus the divergence of the gradient damping the pressure
+                                 // modes that cut neighbourhoods leave (docs/tank.md, session 10).
+                                 // In [0, 1]
   std::string backend = "pa-amg";
   double tolerance = 1e-8;
   bool fixed_cycle_coefficients = false;  // PA-AMG backends: the K-cycle's inner coefficients fixed

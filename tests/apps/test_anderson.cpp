@@ -161,11 +161,16 @@ struct StirredBox {
 
 }  // namespace
 
-TEST(Anderson, FrozenStirredBoxReachesTheDirectFixedPoint) {
-  const StirredBox box(10, 1.6);
+namespace {
+// The step's Jacobian J and its constant c (the step is affine on the frozen layout), in the
+// weighted coordinates, built column by column from the step itself.
+struct BoxJacobian {
+  Eigen::MatrixXd J;
+  Eigen::VectorXd c;
+};
+template <class Box>
+BoxJacobian jacobian(const Box& box) {
   const std::size_t n = box.weight.size();
-  // The step's Jacobian column by column (the step is affine on the frozen layout), in the
-  // weighted coordinates, and the fixed point (I - J) s = c by a dense LU.
   auto s = box.solver();
   auto step = [&](const std::vector<double>& w) {
     std::vector<double> x(n);
@@ -176,13 +181,23 @@ TEST(Anderson, FrozenStirredBoxReachesTheDirectFixedPoint) {
     for (std::size_t i = 0; i < n; ++i) g[i] *= box.weight[i];
     return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(n)));
   };
-  const Eigen::VectorXd c = step(std::vector<double>(n, 0.0));
-  Eigen::MatrixXd J(n, n);
+  BoxJacobian r;
+  r.c = step(std::vector<double>(n, 0.0));
+  r.J.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   for (std::size_t k = 0; k < n; ++k) {
     std::vector<double> e(n, 0.0);
     e[k] = 1.0;
-    J.col(static_cast<Eigen::Index>(k)) = step(e) - c;
+    r.J.col(static_cast<Eigen::Index>(k)) = step(e) - r.c;
   }
+  return r;
+}
+}  // namespace
+
+TEST(Anderson, FrozenStirredBoxReachesTheDirectFixedPoint) {
+  const StirredBox box(10, 1.6);
+  const std::size_t n = box.weight.size();
+  // The fixed point (I - J) s = c by a dense LU.
+  const auto [J, c] = jacobian(box);
   const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n) - J;
   const Eigen::VectorXd fixed = M.partialPivLu().solve(c);
   const Eigen::VectorXcd eig = J.eigenvalues();
@@ -210,4 +225,157 @@ TEST(Anderson, FrozenStirredBoxReachesTheDirectFixedPoint) {
   EXPECT_GT(above, 0);  // the plain march diverges here
   EXPECT_GT((plain - fixed).norm(), 0.1 * fixed.norm());
   EXPECT_LT((xa - fixed).norm(), 1e-6 * fixed.norm());
+}
+
+// The stabilised step (FlowParams::pressure_keep = theta < 1, docs/tank.md session 10): its
+// fixed point has div u = (1 - theta) dt/rho (L - D G) p, the term the plain incremental step
+// (theta = 1) drops. On the same box its Jacobian's spectrum, the condition of I - J, and the
+// fixed point's swirl mid-gap (mean u_theta over 0.3 < r < 0.4, by the rim speed), against the
+// plain incremental march's value after 50 steps (its plateau before the modes grow).
+namespace {
+struct BoxSpectrum {
+  int above = 0;
+  double largest = 0.0, cond = 0.0, swirl = 0.0, plateau = 0.0, plain_error = 0.0;
+};
+double mid_gap_swirl(const StirredBox& box, const Eigen::VectorXd& s) {
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < box.x.size(); ++i) {
+    const flow::Vec<2> d = box.x[i] - flow::Vec<2>(0.5, 0.5);
+    const double r = d.norm();
+    if (r < 0.3 || r > 0.4) continue;
+    const auto k = static_cast<Eigen::Index>(3 * i);
+    sum += (-d.y() * s[k] + d.x() * s[k + 1]) / r;  // weighted: u / U already
+    ++count;
+  }
+  return sum / count;
+}
+BoxSpectrum spectrum(double theta, int m = 10) {
+  StirredBox box(m, 1.6);
+  box.fp.pressure_keep = theta;
+  const auto [J, c] = jacobian(box);
+  const auto n = J.rows();
+  BoxSpectrum r;
+  const Eigen::VectorXcd eig = J.eigenvalues();
+  for (Eigen::Index i = 0; i < n; ++i) r.above += std::abs(eig[i]) > 1.0;
+  r.largest = eig.cwiseAbs().maxCoeff();
+  const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n) - J;
+  const Eigen::VectorXd sv = M.jacobiSvd().singularValues();
+  r.cond = sv.maxCoeff() / sv.minCoeff();
+  const Eigen::VectorXd fixed = M.partialPivLu().solve(c);
+  r.swirl = mid_gap_swirl(box, fixed);
+  Eigen::VectorXd plain = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < 300; ++k) {
+    plain = J * plain + c;
+    if (k == 49) r.plateau = mid_gap_swirl(box, plain);
+  }
+  r.plain_error = (plain - fixed).norm() / fixed.norm();
+  return r;
+}
+}  // namespace
+
+TEST(Anderson, StabilisedStepHasNoEigenvalueAboveOneOnTheStirredBox) {
+  std::vector<BoxSpectrum> rs;
+  for (double theta : {1.0, 0.99, 0.9, 0.5, 0.0}) {
+    rs.push_back(spectrum(theta));
+    const auto& r = rs.back();
+    std::printf("stirred box, pressure_keep %.2f: %d eigenvalues of J above 1, largest %.5f; cond(I - J) %.2e; "
+                "mid-gap u_theta / U: fixed point %.3f, plain march at step 50 %.3f; plain march after 300 "
+                "steps |s - s*| / |s*| = %.2e\n",
+                theta, r.above, r.largest, r.cond, r.swirl, r.plateau, r.plain_error);
+  }
+  // theta = 1: the modes (22 above 1, cond ~1.6e6) and a fixed point away from the plateau.
+  EXPECT_GT(rs[0].above, 0);
+  EXPECT_GT(rs[0].cond, 1e5);
+  EXPECT_GT(std::abs(rs[0].swirl - rs[0].plateau), 0.03);
+  // theta = 0.9: none above 1 (the slowest mode decays as theta: largest 0.910), cond(I - J)
+  // three orders smaller, the plain march converges, and its fixed point is the plateau.
+  const auto& s = rs[2];
+  EXPECT_EQ(s.above, 0);
+  EXPECT_LT(s.largest, 0.95);
+  EXPECT_LT(s.cond, 1e4);
+  EXPECT_LT(s.plain_error, 1e-10);
+  EXPECT_NEAR(s.swirl, rs[0].plateau, 0.01);
+  StirredBox bad(10, 1.6);
+  bad.fp.pressure_keep = 1.5;
+  EXPECT_THROW(bad.solver(), pamg::Error);
+}
+
+// A smooth case with an exact Stokes solution: circular Couette flow between a 48-gon of radius
+// 0.2 turning at omega = 1 and a fixed one of radius 0.45, u_theta = A r + B / r. The stabilising
+// term vanishes for a smooth pressure, so the fixed point's velocity error should not grow.
+namespace {
+struct Couette {
+  static constexpr double r1 = 0.2, r2 = 0.45;
+  pamg::particles::Walls<2> walls;
+  std::vector<flow::Vec<2>> x;
+  flow::FlowParams<2> fp;
+  std::vector<std::uint8_t> reference;
+  std::vector<double> weight;
+  Couette(int m, double dt, double theta) {
+    namespace pp = pamg::particles;
+    const double l0 = 1.0 / m;
+    const flow::Vec<2> centre(0.5, 0.5);
+    pp::add_cylinder<2>(walls, centre, r2, 48, true);
+    pp::RigidMotion<2> spin;
+    spin.centre = centre;
+    spin.omega = 1.0;
+    const int body = walls.add_body(spin);
+    pp::add_cylinder<2>(walls, centre, r1, 48, false, body);
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i) {
+        const flow::Vec<2> p((i + 0.5) * l0, (j + 0.5) * l0);
+        const double r = (p - centre).norm();
+        if (r > r1 + 0.5 * l0 && r < r2 - 0.5 * l0) x.push_back(p);
+      }
+    fp.spacing = l0;
+    fp.rho = 1.0;
+    fp.nu = 1.0;
+    fp.dt = dt * l0 * l0;
+    fp.free_surface = false;
+    fp.incremental = true;
+    fp.pressure_keep = theta;
+    reference.assign(x.size(), 0);
+    reference[0] = 1;
+    weight.assign(3 * x.size(), 1.0);
+  }
+  flow::FlowSolver<2> solver() const {
+    flow::FlowSolver<2> s(walls, fp, x, std::vector<flow::Vec<2>>(x.size(), flow::Vec<2>::Zero()));
+    s.set_pressure_outlet(reference);
+    return s;
+  }
+  // rms of (u - exact) over the particles, by the rim speed omega r1.
+  double error(const Eigen::VectorXd& s) const {
+    const double a = -r1 * r1 / (r2 * r2 - r1 * r1), b = r1 * r1 * r2 * r2 / (r2 * r2 - r1 * r1);
+    double e2 = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const flow::Vec<2> d = x[i] - flow::Vec<2>(0.5, 0.5);
+      const double r = d.norm(), ut = a * r + b / r;
+      const flow::Vec<2> exact(-d.y() / r * ut, d.x() / r * ut);
+      const auto k = static_cast<Eigen::Index>(3 * i);
+      e2 += (flow::Vec<2>(s[k], s[k + 1]) - exact).squaredNorm();
+    }
+    return std::sqrt(e2 / static_cast<double>(x.size())) / r1;
+  }
+};
+}  // namespace
+
+TEST(Anderson, StabilisedStepKeepsCouetteAccuracy) {
+  std::vector<double> err, largest;
+  for (double theta : {1.0, 0.9, 0.5, 0.0}) {
+    const Couette cf(20, 1.6, theta);
+    const auto [J, c] = jacobian(cf);
+    const auto n = J.rows();
+    const Eigen::VectorXd fixed = (Eigen::MatrixXd::Identity(n, n) - J).partialPivLu().solve(c);
+    err.push_back(cf.error(fixed));
+    largest.push_back(J.eigenvalues().cwiseAbs().maxCoeff());
+    std::printf("couette, %zu particles, pressure_keep %.2f: rms |u - exact| / (omega r1) = %.3e, largest |eig J| "
+                "%.5f\n", cf.x.size(), theta, err.back(), largest.back());
+  }
+  // The term does not cost accuracy on a smooth flow (3.5e-2 at theta = 1, 3.1e-2 with it).
+  for (std::size_t k = 1; k < err.size(); ++k) EXPECT_LT(err[k], 1.05 * err[0]) << k;
+  // The annulus has a stronger pressure mode (1.42 at theta = 1, 99.8 % pressure); the term
+  // scales it by about theta (1.31 at 0.9), so here theta = 0.9 is not enough and 0.5 is.
+  EXPECT_GT(largest[1], 1.0);
+  EXPECT_LT(largest[2], 1.0);
 }
