@@ -7,6 +7,7 @@ Usage: plot_mixing.py OUT_DIR FIELDS_DIR CSV [CSV ...]"""
 import csv
 import math
 import os
+import re
 import sys
 
 import matplotlib
@@ -56,7 +57,7 @@ def walkers(r):
 
 def label(r):
     if r["bins"] != "100":
-        return f"{r['method']}, {r['bins']} outlet bins (s13; the others: 100)"
+        return f"{r['method']}, {r['bins']} outlet bins (s13, s14; the others: 100)"
     if r["method"] == "hybrid" and FINAL in os.path.basename(r["run"]):
         return "hybrid, lane start (s10): w/16 at 1e2-1e3, lanes w/48, w/160, w/768 at 1e4-1e6"
     if r["method"] == "mc" and (FINAL in os.path.basename(r["run"]) or MORE_MC in os.path.basename(r["run"])):
@@ -74,7 +75,9 @@ def short(r):
     """A point's name on the cost chart (the long labels overlap there)."""
     s10 = " s10" if FINAL in os.path.basename(r["run"]) else ""
     if r["bins"] != "100":
-        s10 = f" s13 {r['bins']} bins"
+        # the session from the file name (s13: every Pe; s14: MC with 1.6 M walkers at 1e4, 1e5)
+        tag = re.search(r"_(s\d+)_", os.path.basename(r["run"]))
+        s10 = f" {tag.group(1) if tag else 's13'} {r['bins']} bins"
     if r["method"] == "hybrid" and r["fine"]:
         return f"hybrid{s10} w/{r['fine']} lanes"
     if r["method"] == "hybrid":
