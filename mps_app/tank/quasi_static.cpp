@@ -101,6 +101,7 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
     // Fixed particles: nothing to shift, no density error to restore (a constant source would
     // pile up in the incremental pressure); the pseudo-time step in l0^2/nu.
     fp.incremental = true;
+    fp.pressure_keep = s.qs_pressure_keep;
     fp.shifting = 0.0;
     fp.density_relaxation = 0.0;
     fp.dt = s.qs_dt * st.spacing * st.spacing / fp.nu;
@@ -297,6 +298,7 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
       {"threads", omp_get_max_threads()},
       {"mode", "quasi_static"},
       {"acceleration", s.qs_acceleration},
+      {"pressure_keep", s.qs_pressure_keep},
       {"np_re_route", "control cylinders (mean of np_re_control)"},
       {"np_re_wall", drive * np_of * s.reynolds},
       {"torque_wall", drive},

@@ -128,6 +128,7 @@ void Scene::validate() const {
     throw Error("tank: quasi_static.fill = '" + qs_fill + "' is not one of conforming, lattice");
   require(qs_fill_min_spacing >= 0.3 && qs_fill_min_spacing <= 0.95, "quasi_static.fill_min_spacing",
           qs_fill_min_spacing, "[0.3, 0.95] l0");
+  require(qs_pressure_keep >= 0 && qs_pressure_keep <= 1, "quasi_static.pressure_keep", qs_pressure_keep, "[0, 1]");
   require(vtu_per_revolution >= 0 && vtu_per_revolution <= 1000, "output.vtu_per_revolution",
           vtu_per_revolution, "0 to 1000");
   // The thinnest gap must hold fluid particles: between the blade tip and the baffles.
@@ -192,6 +193,7 @@ Scene from_toml(TomlScene& t) {
   t.read("quasi_static", "residual_tolerance", s.qs_residual_tolerance);
   t.read("quasi_static", "fill", s.qs_fill);
   t.read("quasi_static", "fill_min_spacing", s.qs_fill_min_spacing);
+  t.read("quasi_static", "pressure_keep", s.qs_pressure_keep);
   t.read("output", "vtu_per_revolution", s.vtu_per_revolution);
   t.finish();
   try {

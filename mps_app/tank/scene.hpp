@@ -95,6 +95,10 @@ struct Scene {
   // a moved particle closer than this to another is removed.
   std::string qs_fill = "conforming";
   double qs_fill_min_spacing = 0.6;
+  // Session 10 (flow/projection.hpp FlowParams::pressure_keep, theta): the frozen march's
+  // incremental step keeps theta p^n; 1 is the step as before. theta < 1 scales the slow
+  // pressure modes' growth by about theta (the 2D box probe, docs/tank.md).
+  double qs_pressure_keep = 1.0;
   // [output]
   int vtu_per_revolution = 4;  // VTU frames per revolution, 0 = none
 

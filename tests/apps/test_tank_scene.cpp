@@ -38,6 +38,7 @@ TEST(TankScene, CommittedFileIsTheDefaults) {
   EXPECT_EQ(s.qs_angles, d.qs_angles);
   EXPECT_DOUBLE_EQ(s.qs_dt, d.qs_dt);
   EXPECT_EQ(s.qs_max_steps, d.qs_max_steps);
+  EXPECT_DOUBLE_EQ(s.qs_pressure_keep, d.qs_pressure_keep);
   EXPECT_EQ(s.qs_min_steps, d.qs_min_steps);
   EXPECT_DOUBLE_EQ(s.qs_tolerance, d.qs_tolerance);
 }
@@ -120,6 +121,9 @@ TEST(TankScene, QuasiStaticKeysAreReadAndRefusedWithTheirKey) {
   EXPECT_NE(refusal("[quasi_static]\nfill = \"hex\"\n").find("quasi_static.fill"), std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\nfill_min_spacing = 0.1\n").find("quasi_static.fill_min_spacing"), std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\nfill_min_spacing = 1.0\n").find("quasi_static.fill_min_spacing"), std::string::npos);
+  EXPECT_DOUBLE_EQ(tank::Scene{}.qs_pressure_keep, 1.0);
+  EXPECT_DOUBLE_EQ(tank::parse_scene("[quasi_static]\npressure_keep = 0.5\n", "t.toml").qs_pressure_keep, 0.5);
+  EXPECT_NE(refusal("[quasi_static]\npressure_keep = 1.5\n").find("quasi_static.pressure_keep"), std::string::npos);
 }
 
 TEST(TankScene, SymmetryPeriodIsThatOfBladesAndBaffles) {
