@@ -120,6 +120,19 @@ TEST(Anderson, RefusesBadInput) {
 // so the accelerated one is checked against the fixed point solved directly from the step's
 // Jacobian, built column by column from the step itself.
 namespace {
+// The frozen incremental Stokes step of the 2D cases below: unit density and viscosity, a
+// closed vessel, dt given in units of l0^2 / nu.
+flow::FlowParams<2> frozen_stokes_params(double l0, double dt) {
+  flow::FlowParams<2> fp;
+  fp.spacing = l0;
+  fp.rho = 1.0;
+  fp.nu = 1.0;
+  fp.dt = dt * l0 * l0;
+  fp.free_surface = false;
+  fp.incremental = true;
+  return fp;
+}
+
 struct StirredBox {
   pamg::particles::Walls<2> walls;
   std::vector<flow::Vec<2>> x;
@@ -140,12 +153,7 @@ struct StirredBox {
         const flow::Vec<2> p((i + 0.5) * l0, (j + 0.5) * l0);
         if ((p - spin.centre).norm() > 0.2 + 0.5 * l0) x.push_back(p);
       }
-    fp.spacing = l0;
-    fp.rho = 1.0;
-    fp.nu = 1.0;
-    fp.dt = dt * l0 * l0;
-    fp.free_surface = false;
-    fp.incremental = true;
+    fp = frozen_stokes_params(l0, dt);
     reference.assign(x.size(), 0);
     reference[x.size() - 1] = 1;  // the corner farthest from the first particle
     const double U = 0.2;
@@ -328,12 +336,7 @@ struct Couette {
         const double r = (p - centre).norm();
         if (r > r1 + 0.5 * l0 && r < r2 - 0.5 * l0) x.push_back(p);
       }
-    fp.spacing = l0;
-    fp.rho = 1.0;
-    fp.nu = 1.0;
-    fp.dt = dt * l0 * l0;
-    fp.free_surface = false;
-    fp.incremental = true;
+    fp = frozen_stokes_params(l0, dt);
     fp.pressure_keep = theta;
     reference.assign(x.size(), 0);
     reference[0] = 1;
