@@ -40,7 +40,8 @@ while (($#)); do
     --rounds) rounds=${2:?--rounds needs a count}; shift ;;
     # Seconds of pause before each seed run: these VMs hand memory freed in the last ~2 s back
     # without cost, so a run right after a large process pays less for its memory than one
-    # after a pause (up to 0.5 s of system time at 10^6; docs/solver.md, "Setup, sixth round").
+    # after a pause (up to 0.5 s of system time at 10^6; docs/history/solver-log.md,
+    # "Setup, sixth round").
     --pause) pause=${2:?--pause needs seconds}; shift ;;
     # The executables themselves (CTest passes them), else the build directory's.
     --gen) gen=${2:?--gen needs a path}; shift ;;

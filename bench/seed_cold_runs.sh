@@ -4,7 +4,7 @@
 # kernel hands memory freed in the last ~2 s back out without cost, while memory that has been
 # reported back to the host costs ~1.5 ms per MB on first touch (huge pages; ~3.6 ms with 4 KB
 # pages): a run that follows a large process back to back saves up to ~0.5 s of system time
-# (docs/solver.md, "Setup, sixth round"). Rounds alternate the configurations.
+# (docs/history/solver-log.md, "Setup, sixth round"). Rounds alternate the configurations.
 #   nice bench/seed_cold_runs.sh MATRIX OUT.csv [ROUNDS] [PAUSE]     (pamg-solve from ./build)
 set -euo pipefail
 matrix=${1:?matrix}; out=${2:?csv}; rounds=${3:-3}; pause=${4:-4}

@@ -1,5 +1,5 @@
 #!/bin/sh
-# The tank's size study (docs/tank.md, "The 2×10⁵ study"), one heavy job at a time:
+# The tank's size study (docs/history/tank-log.md, "The 2×10⁵ study"), one heavy job at a time:
 #   1. the moving run at each size for STEPS steps, 2 threads bound (scripts/tank_study_run.py);
 #   2. at DUMP_SIZE, a second run that dumps the systems of steps 2 and 4 (--dump-systems 2 4) to
 #      SCRATCH (at 2×10⁵ it stops itself at step 4, whose pressure solve does not converge, after

@@ -1,9 +1,9 @@
 #!/usr/bin/python3
-"""A 1D model of the hybrid's diffusion of a sharp interface (docs/mixing.md, "Why the hybrid
-under-mixed"): a step between two particle rows of spacing l0 = 1, diffused by the explicit
-Laplacian of a weighted least-squares quadratic fit with the LSMPS weight (1 - r/re)^2, for
-re = 1.5 (the 3-point stencil), 2.5 and 3.1 l0, against the error function. Prints the row
-next to the interface and the mixedness sum c (1 - c) over that of the exact profile."""
+"""A 1D model of the hybrid's diffusion of a sharp interface (docs/history/mixing-log.md, "Why the
+hybrid under-mixed"): a step between two particle rows of spacing l0 = 1, diffused by the explicit
+Laplacian of a weighted least-squares quadratic fit with the LSMPS weight (1 - r/re)^2, for re =
+1.5 (the 3-point stencil), 2.5 and 3.1 l0, against the error function. Prints the row next to the
+interface and the mixedness sum c (1 - c) over that of the exact profile."""
 from math import erf, sqrt
 
 import numpy as np

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""The outlet measure against the partition (docs/mixing.md, "The measure: the bin count").
+"""The outlet measure against the partition (docs/mixing.md, "Latest results";
+docs/history/mixing-log.md, "The measure: the bin count").
 
 Reads `pamg-mps hybrid` output directories (summary.json with the bin sweep
 mixing_index_bins_N, and for the hybrid mixing_index_points; outlet_samples.bin when written

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""The reference of the hybrid's straight-channel checks (docs/mixing.md, test_hybrid_shift):
+"""The reference of the hybrid's straight-channel checks (docs/history/mixing-log.md,
+"Why the hybrid under-mixed"; test_hybrid_shift):
 two streams (c = 0 below, 1 above y = w/2) in a straight channel with the parabolic profile
 u = 6 U y (1 - y), axial diffusion neglected: u c_x = D c_yy, zero flux at the walls, marched
 in x by backward Euler (4000 cells across, 4000 steps; 800 cells agree to 1e-4 up to Pe 1e4).

@@ -186,7 +186,8 @@ def main():
             ax.set_yticks([])
         fig.tight_layout()
         fig.savefig(os.path.join(out, "mixing_fields.png"), dpi=130)
-    # The table of docs/mixing.md: every row against MC at the same Pe (finest grid).
+    # The table of docs/history/mixing-log.md, "Results": every row against MC at the same Pe
+    # (finest grid).
     print("| Pe | method | grid cells/w | particles/w | cells, walkers or particles | M | ± | "
           "(M - M_mc)/M_mc | s | clock | s / s_mc |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")

@@ -3,11 +3,12 @@
 
     /usr/bin/python3 scripts/plot_suite.py bench/results/suite_1e5_t1.csv --out docs/solver-suite
 
-writes <out>_<csv stem>.png (total time per solver per family, log scale) and prints the table
-of docs/solver.md: times, iterations and the ratio of the faster BoomerAMG mode (BiCGSTAB or PCG)
-to PA-AMG, with their geometric mean. pa-amg-auto rows are `--precond auto --solver auto` with
-the default (automatic) aggregation; pa-amg-flex rows the flexible method (FCG for symmetric
-matrices, GCR otherwise) with the aggregation of the row.
+writes <out>_<csv stem>.png (total time per solver per family, log scale) and prints the table of
+docs/history/solver-log.md ("The suite against BoomerAMG"; docs/solver.md keeps the latest):
+times, iterations and the ratio of the faster BoomerAMG mode (BiCGSTAB or PCG) to PA-AMG, with
+their geometric mean. pa-amg-auto rows are `--precond auto --solver auto` with the default
+(automatic) aggregation; pa-amg-flex rows the flexible method (FCG for symmetric matrices, GCR
+otherwise) with the aggregation of the row.
 
 Times: the process CPU seconds (total_cpu_s) when the CSV has them (suites from 2cd49c7 on: the
 time a solver ran, which a loaded machine does not inflate at 1 thread), else wall seconds

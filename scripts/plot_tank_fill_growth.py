@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""Session 10 (docs/tank.md): the frozen march's growth factor and control-cylinder Np Re against
-the step, for the lattice and the wall-conforming fill, from each run's quasi_static.csv
-(first angle only).
+"""Session 10 (docs/history/tank-log.md, "Session 10: the fill over the disk"): the frozen march's
+growth factor and control-cylinder Np Re against the step, for the lattice and the wall-conforming
+fill, from each run's quasi_static.csv (first angle only).
 
     plot_tank_fill_growth.py PNG LABEL=DIR [LABEL=DIR ...]
 """

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The seed's 10^6 problem against BoomerAMG, as docs/solver.md ("Against BoomerAMG") reports it:
+# The seed's 10^6 problem against BoomerAMG, as docs/history/solver-log.md ("Against BoomerAMG")
+# reports it:
 # rounds that alternate the configurations (a shared machine drifts), each judged on the
 # residual that pamg-solve recomputes from the returned x. Best of the rounds is the reader's
 # choice; every run is kept in the CSV.

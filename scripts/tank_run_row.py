@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""One Markdown table row per `pamg-mps tank` run directory (docs/tank.md's results table).
+"""One Markdown table row per `pamg-mps tank` run directory (docs/history/tank-log.md's results
+tables).
 
 usage: tank_run_row.py RUN_DIR [RUN_DIR ...]
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""The adaptive against the fixed-coefficient K-cycle in the moving tank run (docs/tank.md,
-"The fixed-coefficient cycle in the run"): one row per run directory pN_<cycle> under RUNS
-(summary.json, time.txt of /usr/bin/time -v), a CSV and a markdown table on stdout.
-A run that stopped has no summary.json: its row says so, with the CPU time it used."""
+"""The adaptive against the fixed-coefficient K-cycle in the moving tank run
+(docs/history/tank-log.md, "The fixed-coefficient cycle in the run"): one row per run directory
+pN_<cycle> under RUNS (summary.json, time.txt of /usr/bin/time -v), a CSV and a markdown table on
+stdout. A run that stopped has no summary.json: its row says so, with the CPU time it used."""
 import argparse
 import csv
 import json

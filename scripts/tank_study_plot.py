@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Chart of the tank's size study (docs/tank.md, "The 2×10⁵ study") from the CSV of
+"""Chart of the tank's size study (docs/history/tank-log.md, "The 2×10⁵ study") from the CSV of
 scripts/tank_study_table.py: CPU and wall seconds per step against the liquid particles, log-log,
 with a line through the smallest size's CPU time of slope 1 (linear scaling); beside it the
 pressure and viscous solves' shares of the step and PA-AMG's setup share of each solve.

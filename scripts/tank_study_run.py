@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""The tank's size study (docs/tank.md, "The 2×10⁵ study"): the moving run at each size for the
-same small number of steps, with the CPU and wall time of every step.
+"""The tank's size study (docs/history/tank-log.md, "The 2×10⁵ study"): the moving run at each
+size for the same small number of steps, with the CPU and wall time of every step.
 
 usage: tank_study_run.py OUT_DIR [--sizes 8500,30000,80000,200000] [--steps 6] [--threads 2]
                          [--bin build/mps_app/pamg-mps]

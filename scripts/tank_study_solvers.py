@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """scripts/tank_compare_solvers.py with a fast Matrix Market reader, for the 2×10⁵ systems
-(docs/tank.md, "The 2×10⁵ study"): scipy 1.10's mmread is pure Python and takes minutes on a
-750 MB file; numpy's loadtxt (C, numpy >= 1.23) reads it in seconds. Same arguments, same
-judgement (the true residual recomputed from the returned x), same table and CSV.
+(docs/history/tank-log.md, "The 2×10⁵ study"): scipy 1.10's mmread is pure Python and takes
+minutes on a 750 MB file; numpy's loadtxt (C, numpy >= 1.23) reads it in seconds. Same arguments,
+same judgement (the true residual recomputed from the returned x), same table and CSV.
 
 usage: tank_study_solvers.py SYSTEMS_DIR [the options of tank_compare_solvers.py]
 """

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The tank's size-study table (docs/tank.md, "The 2×10⁵ study") from the runs of
+"""The tank's size-study table (docs/history/tank-log.md, "The 2×10⁵ study") from the runs of
 scripts/tank_study_run.py and, per size, the solver comparison CSV of scripts/tank_compare_solvers.py.
 
 usage: tank_study_table.py STUDY_DIR [--solvers DIR] [--csv OUT.csv]
