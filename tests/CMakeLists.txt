@@ -17,3 +17,11 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/install/CMakeLists.txt)
   add_subdirectory(install)
 endif()
+# The pages link each other and their charts by relative path and anchor: a moved page or a renamed
+# heading breaks a link silently, so the checker runs with the tests.
+find_program(PAMG_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(PAMG_SYSTEM_PYTHON)
+  add_test(NAME docs.links
+           COMMAND sh -c "${PAMG_SYSTEM_PYTHON} scripts/check_doc_links.py README.md docs/*.md docs/history/*.md"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
