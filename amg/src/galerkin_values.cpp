@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "parallel.hpp"
+#include "sweep_order.hpp"
 
 namespace pamg::detail {
 namespace {
@@ -77,14 +78,24 @@ bool block_order(const SmootherBlocks& sb, index_t rows, BlockOrder& o) {
 }
 
 // Row i couples no other block of its own colour.
+// With ranges: row i's first sweep range (first_sweep_ranges) stored there too.
 inline bool row_keeps_colours(const offset_t* rp, const index_t* col, index_t i,
-                              const BlockOrder& o) {
+                              const BlockOrder& o, std::uint32_t* ranges) {
   const index_t bi = i / o.br, lo = bi * o.br;
   bool ok = true;
+  FirstRange range(rp[i]);
   for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
     const index_t j = col[k];
-    if (j < lo || j - lo >= o.br) ok &= o.color[j / o.br] != o.color[bi];
+    bool later;
+    if (j >= lo && j - lo < o.br) {
+      later = j > i;
+    } else {
+      later = o.rank[j / o.br] > o.rank[bi];
+      ok &= o.color[j / o.br] != o.color[bi];
+    }
+    if (j != i && !later) range.add(k);
   }
+  if (ranges != nullptr) range.store(ranges, i);
   return ok;
 }
 
@@ -108,7 +119,7 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
                            std::span<const index_t> members_ptr, std::span<const index_t> members,
                            bool try_pattern, CsrMatrix& coarse, std::span<float> val32,
                            std::span<double> inv_diag, const SmootherBlocks* blocks,
-                           RestrictedUpper* upper) {
+                           RestrictedUpper* upper, HugeVector<std::uint32_t>* ranges) {
   ValuesPass out;
   const index_t nc = static_cast<index_t>(members_ptr.size()) - 1;
   if (!try_pattern || coarse.rows != nc) {
@@ -140,6 +151,9 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
     upper->cols = a.cols;
     upper->row_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
   }
+  // Resized, not reallocated, while the level keeps its size: no new pages.
+  if (fuse && ranges != nullptr) ranges->resize(2 * static_cast<std::size_t>(a.rows));
+  std::uint32_t* fr = fuse && ranges != nullptr ? ranges->data() : nullptr;
   const index_t br = order.br;
   const index_t* rank = order.rank.data();
   const index_t* color = order.color.data();
@@ -151,7 +165,7 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
   for (index_t i = 0; i < a.rows; ++i)
     if (agg[i] < 0) {
       fits = fine_row(rp, col, val, i, v32, inv) && fits;
-      if (fuse) colours = row_keeps_colours(rp, col, i, order) && colours;
+      if (fuse) colours = row_keeps_colours(rp, col, i, order, fr) && colours;
     }
 #pragma omp parallel reduction(&& : fits, held, positive, colours) if (nc > kParallelRows)
   {
@@ -180,6 +194,7 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
         inv[i] = 0.0;
         bool row_fits = true;
         const index_t bi = fuse ? i / br : 0, lo = bi * br;
+        FirstRange range(rp[i]);  // the first sweep's (first_sweep_ranges)
         for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
           const index_t j = col[k];
           const double v = val[k];
@@ -209,6 +224,8 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
             if (later) {
               ucol.push_back(j);
               (single ? uval32.push_back(-static_cast<float>(v)) : uval.push_back(-v));
+            } else {
+              range.add(k);
             }
           }
           const index_t jc = agg[j];
@@ -225,6 +242,7 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
           hit[p - cs] = 1;
         }
         fits = fits && row_fits;
+        if (fr != nullptr) range.store(fr, i);
       }
       if (fuse) urp[ic + 1] = static_cast<offset_t>(ucol.size() - upper_start);
       if (!held) continue;

@@ -3,6 +3,7 @@
 // next the aggregates stay and, mostly, so does the coarse matrices' pattern; then a step needs
 // neither galerkin()'s symbolic work (new arrays, a sort per coarse row) nor a separate pass for
 // the float copies and 1/a_ii.
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -34,12 +35,15 @@ struct ValuesPass {
 // blocks, upper (both or neither; with try_pattern only): the smoother's blocks of the last
 // K-cycle and the storage of the restricted upper part (KCycleParts), which the same loop fills
 // in restricted_upper()'s order, so that it is restricted_upper()'s bitwise; the entries that
-// cross blocks are checked against the colouring on the way.
+// cross blocks are checked against the colouring on the way. ranges (with blocks and upper, or
+// null): resized to 2 a.rows and filled with first_sweep_ranges(a, *blocks) from the same test
+// of each entry (valid where upper_built).
 ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
                            std::span<const index_t> members_ptr, std::span<const index_t> members,
                            bool try_pattern, CsrMatrix& coarse, std::span<float> val32,
                            std::span<double> inv_diag, const SmootherBlocks* blocks = nullptr,
-                           RestrictedUpper* upper = nullptr);
+                           RestrictedUpper* upper = nullptr,
+                           HugeVector<std::uint32_t>* ranges = nullptr);
 
 // The same for a level without a coarser one (the coarsest): 1/a_ii and the float copy; returns
 // whether every value fits a float.

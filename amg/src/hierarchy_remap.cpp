@@ -156,9 +156,12 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool k
     // The last cycle's blocks and restricted upper part of this level, when it had both.
     const bool fuse = parts != nullptr && k < static_cast<int>(parts->blocks.size()) &&
                       k < static_cast<int>(parts->upper.size());
+    if (fuse && parts->first_ranges.size() <= static_cast<std::size_t>(k))
+      parts->first_ranges.resize(static_cast<std::size_t>(k) + 1);
     const detail::ValuesPass pass = detail::galerkin_values(
         view, l.to_coarse.aggregate, l.members_ptr, l.members, same_rows, c.a, l.val32,
-        l.inv_diag, fuse ? &parts->blocks[k] : nullptr, fuse ? &parts->upper[k] : nullptr);
+        l.inv_diag, fuse ? &parts->blocks[k] : nullptr, fuse ? &parts->upper[k] : nullptr,
+        fuse ? &parts->first_ranges[k] : nullptr);
     if (!pass.fits_float) l.val32.clear();
     if (parts != nullptr) mark_parts(*parts, k, pass);
     if (pass.pattern_held) {

@@ -70,7 +70,14 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
         // Built by the remap's values pass on these blocks (KCycleParts), or here.
         if (kept && k < static_cast<int>(parts.upper_built.size()) && parts.upper_built[k]) {
           upper_[k] = std::move(parts.upper[k]);
+          // The values pass wrote the first sweep's ranges beside it (KCycleParts).
+          if (k < static_cast<int>(parts.first_ranges.size()) &&
+              parts.first_ranges[k].size() == 2 * static_cast<std::size_t>(l.a.rows))
+            first_ranges_[k] = std::move(parts.first_ranges[k]);
         } else {  // with the first sweep's ranges from the same pass
+          // In the last cycle's storage, when a remap handed it over (no new pages).
+          if (k < static_cast<int>(parts.first_ranges.size()))
+            first_ranges_[k] = std::move(parts.first_ranges[k]);
           first_ranges_[k].resize(2 * static_cast<std::size_t>(l.a.rows));
           upper_[k] = restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members,
                                        first_ranges_[k]);
@@ -104,6 +111,7 @@ KCycleParts KCycle::release_parts() {
   parts.blocks = std::move(blocks_);
   parts.upper = std::move(upper_);
   parts.upper_built.assign(parts.upper.size(), 0);
+  parts.first_ranges = std::move(first_ranges_);  // storage: rewritten before it is taken back
   return parts;
 }
 

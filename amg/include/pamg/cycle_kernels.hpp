@@ -54,6 +54,10 @@ struct KCycleParts {
   std::vector<SmootherBlocks> blocks;  // per level; block_rows 0: to be coloured anew
   std::vector<RestrictedUpper> upper;  // per level: storage, and the part where upper_built
   std::vector<char> upper_built;       // upper[k] is restricted_upper() of level k as it is now
+  // Per level: storage, and where upper_built the first sweep's ranges (first_sweep_ranges) of
+  // level k as it is now, from the same values pass: the cycle's construction then does not
+  // read the level again for them (17 % of a dam-break remap, docs/solver.md, session 11).
+  std::vector<detail::HugeVector<std::uint32_t>> first_ranges;
 };
 
 // rc = -(P^T U) x: the restricted b - A x after the forward sweep from zero that produced x.
