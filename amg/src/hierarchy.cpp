@@ -242,6 +242,7 @@ void Hierarchy::update_info() {
   info_.grid_complexity = rows / static_cast<double>(levels_[0].a.rows);
   info_.operator_complexity = nnz / static_cast<double>(levels_[0].a.nnz());
   if (coarse_) info_.memory_bytes += coarse_->memory_bytes();
+  info_.memory_bytes += spare_.memory_bytes();  // remap's spare finest matrix
 }
 
 }  // namespace pamg

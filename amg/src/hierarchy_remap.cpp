@@ -3,10 +3,12 @@
 // step pays the Galerkin sums and the coarse factorisation but not the pairing.
 #include <algorithm>
 #include <string>
+#include <utility>
 
 #include "galerkin_values.hpp"
 #include "hierarchy_detail.hpp"
 #include "large_arrays.hpp"
+#include "matrix_survey.hpp"
 #include "pamg/cycle_kernels.hpp"
 #include "pamg/error.hpp"
 #include "pamg/hierarchy.hpp"
@@ -110,19 +112,29 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool k
   std::vector<SetupPhase> profile;
   detail::PhaseTimer timer(profile);
   // Validates A; the symmetry test only when HierarchyParams::symmetry leaves it to us (the
-  // dam break says symmetric: its PPE is by construction).
-  const bool symmetric = checked_symmetry(a, false);
+  // dam break says symmetric: its PPE is by construction). Without the test, A is validated
+  // into the spare matrix in the same pass (detail::validate_into), swapped in below: one read
+  // of A where validate() and the copy were two (the dam break at 2e4 particles: 0.7 + 0.4 ms
+  // of a 6.3 ms remap, docs/solver.md "Session 11").
+  const bool into_spare = params_.symmetry != Symmetry::automatic;
+  bool symmetric = params_.symmetry == Symmetry::symmetric;
+  if (into_spare) detail::validate_into(a, spare_);
+  else symmetric = checked_symmetry(a, false);
   timer.done("validate", -1);
   bool same_rows = a.rows == old_rows;  // this level's rows are the old ones, in order
   for (index_t i = 0; same_rows && i < a.rows; ++i) same_rows = old_row[i] == i;
   // Only now the hierarchy changes: a bad map or matrix above leaves it as it was. Copied into
   // the old arrays: no new pages while the matrix does not grow.
   Level& fine = levels_[0];
-  fine.a.rows = a.rows;
-  fine.a.cols = a.cols;
-  detail::copy_large(fine.a.row_ptr, a.row_ptr);
-  detail::copy_large(fine.a.col, a.col);
-  detail::copy_large(fine.a.val, a.val);
+  if (into_spare) {
+    std::swap(fine.a, spare_);  // the old matrix's arrays take the next remap's
+  } else {
+    fine.a.rows = a.rows;
+    fine.a.cols = a.cols;
+    detail::copy_large(fine.a.row_ptr, a.row_ptr);
+    detail::copy_large(fine.a.col, a.col);
+    detail::copy_large(fine.a.val, a.val);
+  }
   symmetric_ = symmetric;
   timer.done("copy", -1);
   const index_t coarsest_rows = levels_.back().a.rows;  // before the remap

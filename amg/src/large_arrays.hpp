@@ -84,6 +84,13 @@ void reserve_large(std::vector<T>& v, std::size_t n) {
   }
 }
 
+// v of size n with its contents undefined: to be overwritten (advised as above when it grows).
+template <class T>
+void resize_large(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) reserve_large(v, n);
+  v.resize(n);
+}
+
 // A vector of n copies of value in advised memory.
 template <class T>
 std::vector<T> large_vector(std::size_t n, const T& value = T{}) {

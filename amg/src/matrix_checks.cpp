@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "large_arrays.hpp"
 #include "matrix_survey.hpp"
 #include "pamg/csr.hpp"
 #include "pamg/error.hpp"
@@ -243,6 +244,35 @@ bool is_symmetric(const CsrView& a, double rel_tol) {
 }
 
 namespace detail {
+
+void validate_into(const CsrView& a, CsrMatrix& out) {
+  const CsrRequirements need{};
+  check_shape(a, need);
+  const offset_t nnz = a.row_ptr[a.rows];
+  out.rows = a.rows;
+  out.cols = a.cols;
+  detail::resize_large(out.row_ptr, static_cast<std::size_t>(a.rows) + 1);
+  detail::resize_large(out.col, static_cast<std::size_t>(nnz));
+  detail::resize_large(out.val, static_cast<std::size_t>(nnz));
+  out.row_ptr[0] = 0;
+  offset_t* rp = out.row_ptr.data();
+  index_t* col = out.col.data();
+  double* val = out.val.data();
+  index_t first_bad = a.rows;
+#pragma omp parallel for schedule(static) reduction(min : first_bad) if (a.rows > kParallelRows)
+  for (index_t i = 0; i < a.rows; ++i) {
+    double unused_d = 0, unused_big = 0;
+    if (!row_ok<false>(a, need, i, nnz, unused_d, unused_big)) {
+      first_bad = std::min(first_bad, i);
+      continue;  // its pointers may lie outside the arrays: nothing copied
+    }
+    const offset_t b = a.row_ptr[i], e = a.row_ptr[i + 1];
+    rp[i + 1] = e;
+    std::copy(a.col.data() + b, a.col.data() + e, col + b);
+    std::copy(a.val.data() + b, a.val.data() + e, val + b);
+  }
+  if (first_bad < a.rows) throw_row_problem(a, need, first_bad);
+}
 
 MatrixSurvey survey_matrix(const CsrView& a, bool test_symmetry) {
   const CsrRequirements need{};

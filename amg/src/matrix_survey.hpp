@@ -23,4 +23,11 @@ struct MatrixSurvey {
 // test_symmetry, is_symmetric(a) -- the same answers as the three separate passes.
 MatrixSurvey survey_matrix(const CsrView& a, bool test_symmetry);
 
+// validate(a) with the default requirements (throws its messages) and out = a, in one pass over
+// the rows (each row copied while it is in cache from its checks): Hierarchy::remap validates
+// into a spare matrix and swaps it in, where it read A once to validate and again to copy it.
+// out's arrays are reused (no new pages while they are large enough); when it throws, out holds
+// part of a and part of what it held.
+void validate_into(const CsrView& a, CsrMatrix& out);
+
 }  // namespace pamg::detail

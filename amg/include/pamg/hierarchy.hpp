@@ -90,6 +90,9 @@ class Hierarchy {
 
   HierarchyParams params_;
   std::vector<Level> levels_;
+  // remap(): the finest matrix of the step before last, whose arrays the next remap validates
+  // the new matrix into (one pass for the checks and the copy) before swapping it in.
+  CsrMatrix spare_;
   std::unique_ptr<DirectSolver> coarse_;
   bool symmetric_ = false;
   HierarchyInfo info_;
