@@ -41,7 +41,7 @@ endif()
 if(TARGET pamg::particles)
   target_sources(pamg-bench PRIVATE poisson_scaling.cpp poisson_scaling_helpers.cpp
     poisson_scaling_study.cpp poisson_scaling_measure.cpp scaling_problems.cpp scaling_support.cpp
-    suite.cpp matrix_read.cpp cycle_cost.cpp)
+    suite.cpp matrix_read.cpp cycle_cost.cpp coarse_locality.cpp)
   target_link_libraries(pamg-bench PRIVATE pamg::particles)
   target_compile_definitions(pamg-bench PRIVATE PAMG_BENCH_POISSON_SCALING=1)
 endif()

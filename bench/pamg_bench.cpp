@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   pamg::bench::add_suite(app, exit_code);
   pamg::bench::add_matrix_read(app, exit_code);
   pamg::bench::add_cycle_cost(app, exit_code);
+  pamg::bench::add_coarse_locality(app, exit_code);
 #endif
   try {
     app.parse(argc, argv);

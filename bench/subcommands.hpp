@@ -13,6 +13,7 @@ void add_suite(CLI::App& app, int& exit_code);            // needs pamg::particl
 void add_mixing_study(CLI::App& app, int& exit_code);     // the hybrid of mps_app/
 void add_matrix_read(CLI::App& app, int& exit_code);      // built beside poisson-scaling
 void add_cycle_cost(CLI::App& app, int& exit_code);       // built beside poisson-scaling
+void add_coarse_locality(CLI::App& app, int& exit_code);  // built beside poisson-scaling
 void add_setup_profile(CLI::App& app, int& exit_code);    // the setup in SpMV-equivalents
 
 }  // namespace pamg::bench

@@ -9,6 +9,7 @@
 #include "hierarchy_detail.hpp"
 #include "large_arrays.hpp"
 #include "matrix_survey.hpp"
+#include "pamg/coarse_numbering.hpp"
 #include "pamg/error.hpp"
 #include "pamg/quality_aggregation.hpp"
 #include "parallel.hpp"
@@ -119,6 +120,12 @@ void Hierarchy::build(std::vector<SetupPhase>& profile) {
     if (current.rows == 0 || fine.a.rows < p.min_coarsening * current.rows ||
         !detail::has_positive_diagonal(current))
       break;
+    // The coarse level in the order of CoarseNumbering (the aggregates' numbers follow it, so
+    // refresh and remap, which recompute the Galerkin sums from the passes, keep the order).
+    if (p.coarse_numbering != CoarseNumbering::first_row) {
+      number_coarse_level(p.coarse_numbering, passes, current);
+      timer.done("coarse_numbering", k);
+    }
     fine.passes = std::move(passes);
     levels_.emplace_back();
     levels_.back().a = std::move(current);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "pamg/backend.hpp"
+#include "pamg/coarse_numbering.hpp"
 #include "pamg/csr.hpp"
 #include "pamg/error.hpp"
 #include "pamg/io.hpp"
@@ -46,6 +47,7 @@ struct Options {
   double strength = pamg::AggregationParams{}.strength;
   int pairing_block_rows = pamg::AggregationParams{}.block_rows;
   std::string aggregation{pamg::to_string(pamg::AggregationParams{}.kind)};
+  std::string coarse_numbering{pamg::to_string(pamg::HierarchyParams{}.coarse_numbering)};
   std::string symmetry{pamg::to_string(pamg::HierarchyParams{}.symmetry)};
   double quality_bound = pamg::AggregationParams{}.quality_bound;
   std::string quality_check = "pair-matrix";
@@ -130,6 +132,7 @@ int run(const Options& o) {
   params.hierarchy.aggregation.block_rows = o.pairing_block_rows;
   params.hierarchy.aggregation.kind = pamg::parse_aggregation(o.aggregation);
   params.hierarchy.symmetry = pamg::parse_symmetry(o.symmetry);
+  params.hierarchy.coarse_numbering = pamg::parse_coarse_numbering(o.coarse_numbering);
   params.hierarchy.aggregation.quality_bound = o.quality_bound;
   params.hierarchy.aggregation.exact_quality = o.quality_check == "exact";
   params.hierarchy.single_precision_cycle = o.cycle_precision == "single";
@@ -252,6 +255,11 @@ int main(int argc, char** argv) {
                  "--solver auto, pairwise otherwise)")
       ->capture_default_str()
       ->check(CLI::IsMember({"pairwise", "quality", "auto"}));
+  app.add_option("--coarse-numbering", o.coarse_numbering,
+                 "PA-AMG: the order of each coarse level's rows: first-row (the aggregates' first "
+                 "fine rows), centroid (their mean fine row) or rcm (reverse Cuthill-McKee)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"first-row", "centroid", "rcm"}));
   app.add_option("--quality-bound", o.quality_bound,
                  "PA-AMG, --aggregation quality: kappa_bar, the largest accepted pair quality")
       ->capture_default_str()

@@ -36,6 +36,11 @@ enum class Equilibration { automatic, none, symmetric, rows };
 // (a non-symmetric matrix declared symmetric gets FCG where it needs GCR and pairs on A instead
 // of (A + A^T)/2).
 enum class Symmetry { automatic, symmetric, nonsymmetric };
+// The numbering of each coarse level (pamg/coarse_numbering.hpp): first_row ("first-row"), the
+// aggregates in the order of their first fine row, as the pairing numbers them; centroid, in the
+// order of the mean index of their fine rows; rcm, reverse Cuthill-McKee on the coarse matrix
+// (docs/solver.md, "Session 11: the coarse numbering").
+enum class CoarseNumbering { first_row, centroid, rcm };
 
 std::string_view to_string(KrylovMethod m);
 std::string_view to_string(PrecondKind p);
@@ -88,6 +93,7 @@ struct HierarchyParams {
                                        // a third fewer bytes per sweep on matrices that stream
                                        // from memory; the outer Krylov method stays in double
   double min_coarsening = 1.5;   // stop when n_fine / n_coarse falls below this (stalled)
+  CoarseNumbering coarse_numbering = CoarseNumbering::first_row;
 };
 
 struct CycleParams {
