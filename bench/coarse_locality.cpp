@@ -21,12 +21,12 @@
 
 #include "bench_common.hpp"
 #include "pamg/coarse_numbering.hpp"
+#include "pamg/cycle_kernels.hpp"
 #include "pamg/error.hpp"
 #include "pamg/hierarchy.hpp"
 #include "pamg/io.hpp"
 #include "pamg/kcycle.hpp"
 #include "pamg/krylov.hpp"
-#include "pamg/cycle_kernels.hpp"
 #include "pamg/params.hpp"
 #include "subcommands.hpp"
 
@@ -45,7 +45,9 @@ double cpu_now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "nan"; }
+std::string num(double v) {
+  return std::isfinite(v) ? fmt::format("{:.6g}", v) : "nan";
+}
 
 // One level's matrix as the cycle reads it: float values, 1/a_ii, its block colouring.
 struct LevelCase {
@@ -107,7 +109,8 @@ int run(const Options& o) {
   for (int r = 0; r < o.repeats; ++r)
     for (LevelCase& c : cases) {
       // Small levels run several times per measurement, so that the clock resolves them.
-      const int inner = static_cast<int>(std::max<offset_t>(1, 4000000 / std::max<offset_t>(1, c.a.nnz())));
+      const int inner =
+          static_cast<int>(std::max<offset_t>(1, 4000000 / std::max<offset_t>(1, c.a.nnz())));
       double c0 = cpu_now();
       for (int q = 0; q < inner; ++q) spmv_dots(c.a.view(), c.val32, c.x, c.y, {}, nullptr);
       c.spmv_cpu = std::min(c.spmv_cpu, (cpu_now() - c0) / inner);
@@ -120,8 +123,8 @@ int run(const Options& o) {
   comments.push_back({"matrix", o.matrix});
   CsvWriter csv(o.csv, comments,
                 {"variant", "level", "rows", "nnz", "colors", "mean_offset", "lines_per_entry",
-                 "far_fraction", "spmv_cpu_ns_per_entry", "sweep_cpu_ns_per_entry",
-                 "setup_cpu_s", "iterations", "relative_residual", "solve_cpu_s"});
+                 "far_fraction", "spmv_cpu_ns_per_entry", "sweep_cpu_ns_per_entry", "setup_cpu_s",
+                 "iterations", "relative_residual", "solve_cpu_s"});
   // The solves, alternating the hierarchies.
   std::vector<int> its(hs.size(), 0);
   std::vector<double> res(hs.size(), 0), solve_cpu(hs.size(), INFINITY);
@@ -146,13 +149,14 @@ int run(const Options& o) {
     csv.row({c.variant, std::to_string(c.level), std::to_string(c.a.rows),
              std::to_string(c.a.nnz()), std::to_string(c.blocks.color_ptr.size() - 1),
              num(g.mean_offset), num(g.lines_per_entry), num(g.far_fraction),
-             num(1e9 * c.spmv_cpu / e), num(1e9 * c.sweep_cpu / e),
-             whole ? num(setup_cpu[h]) : "", whole && o.solve ? std::to_string(its[h]) : "",
-             whole && o.solve ? num(res[h]) : "", whole && o.solve ? num(solve_cpu[h]) : ""});
-    fmt::print("{:>20} L{} {:>8} rows {:>9} nnz: offset {:>9.1f} lines/entry {:.3f} far {:.3f}"
-               " | spmv {:.2f} ns/entry sweep {:.2f} ns/entry\n",
-               c.variant, c.level, c.a.rows, c.a.nnz(), g.mean_offset, g.lines_per_entry,
-               g.far_fraction, 1e9 * c.spmv_cpu / e, 1e9 * c.sweep_cpu / e);
+             num(1e9 * c.spmv_cpu / e), num(1e9 * c.sweep_cpu / e), whole ? num(setup_cpu[h]) : "",
+             whole && o.solve ? std::to_string(its[h]) : "", whole && o.solve ? num(res[h]) : "",
+             whole && o.solve ? num(solve_cpu[h]) : ""});
+    fmt::print(
+        "{:>20} L{} {:>8} rows {:>9} nnz: offset {:>9.1f} lines/entry {:.3f} far {:.3f}"
+        " | spmv {:.2f} ns/entry sweep {:.2f} ns/entry\n",
+        c.variant, c.level, c.a.rows, c.a.nnz(), g.mean_offset, g.lines_per_entry, g.far_fraction,
+        1e9 * c.spmv_cpu / e, 1e9 * c.sweep_cpu / e);
   }
   for (std::size_t h = 0; h < hs.size(); ++h)
     fmt::print("{:>20}: setup {:.3f} s CPU, {} iterations, residual {:.3e}, solve {:.3f} s CPU\n",
@@ -166,9 +170,11 @@ int run(const Options& o) {
 void add_coarse_locality(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
-      "coarse-locality", "gather locality and per-entry cost of each level under coarse numberings");
+      "coarse-locality",
+      "gather locality and per-entry cost of each level under coarse numberings");
   sub->add_option("--matrix", o->matrix, "matrix file (Matrix Market or PETSc)")->required();
-  sub->add_option("--numbering", o->numbering, "comma list of coarse numberings: first-row, centroid, rcm")
+  sub->add_option("--numbering", o->numbering,
+                  "comma list of coarse numberings: first-row, centroid, rcm")
       ->capture_default_str();
   sub->add_option("--repeats", o->repeats, "timed runs per level; the fastest is kept")
       ->capture_default_str()

@@ -29,8 +29,9 @@ constexpr index_t kNumbered = -1;  // mark of a row already in the order
 // order in Cuthill-McKee order (each row's new neighbours in increasing degree, ties by index).
 // Returns where the last level starts in order and the number of levels (the eccentricity of
 // root plus one); order grows by the component.
-std::pair<std::size_t, std::size_t> bfs(const CsrView& a, const std::vector<index_t>& degree, index_t root,
-                std::vector<index_t>& mark, index_t stamp, std::vector<index_t>& order) {
+std::pair<std::size_t, std::size_t> bfs(const CsrView& a, const std::vector<index_t>& degree,
+                                        index_t root, std::vector<index_t>& mark, index_t stamp,
+                                        std::vector<index_t>& order) {
   const std::size_t begin = order.size();
   order.push_back(root);
   mark[root] = stamp;
@@ -69,7 +70,8 @@ std::string_view to_string(CoarseNumbering k) {
 CoarseNumbering parse_coarse_numbering(std::string_view s) {
   for (const auto& [name, value] : kNames)
     if (name == s) return value;
-  throw Error("unknown coarse numbering '" + std::string(s) + "' (expected first-row, centroid or rcm)");
+  throw Error("unknown coarse numbering '" + std::string(s) +
+              "' (expected first-row, centroid or rcm)");
 }
 
 std::vector<index_t> coarse_order(const CsrView& a, CoarseNumbering kind) {
@@ -124,7 +126,8 @@ std::vector<index_t> centroid_order(const Aggregates& agg) {
   for (index_t c = 0; c < agg.count; ++c) sum[c] = count[c] > 0 ? sum[c] / count[c] : 0.0;
   std::vector<index_t> order(static_cast<std::size_t>(agg.count));
   for (index_t c = 0; c < agg.count; ++c) order[c] = c;
-  std::stable_sort(order.begin(), order.end(), [&](index_t x, index_t y) { return sum[x] < sum[y]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](index_t x, index_t y) { return sum[x] < sum[y]; });
   return order;
 }
 

@@ -34,7 +34,8 @@ double entry(const CsrMatrix& a, index_t i, index_t j) {
 index_t bandwidth(const CsrMatrix& a) {
   index_t b = 0;
   for (index_t i = 0; i < a.rows; ++i)
-    for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) b = std::max(b, std::abs(a.col[k] - i));
+    for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k)
+      b = std::max(b, std::abs(a.col[k] - i));
   return b;
 }
 
@@ -73,7 +74,8 @@ TEST(CoarseNumbering, PermuteRejectsWhatIsNotAPermutation) {
   EXPECT_THROW(pamg::permute_symmetric(a.view(), out_of_range), pamg::Error);
   EXPECT_THROW(pamg::permute_symmetric(a.view(), std::vector<index_t>(3, 0)), pamg::Error);
   EXPECT_THROW(pamg::parse_coarse_numbering("random"), pamg::Error);
-  EXPECT_EQ(pamg::parse_coarse_numbering(pamg::to_string(CoarseNumbering::rcm)), CoarseNumbering::rcm);
+  EXPECT_EQ(pamg::parse_coarse_numbering(pamg::to_string(CoarseNumbering::rcm)),
+            CoarseNumbering::rcm);
 }
 
 TEST(CoarseNumbering, RcmIsAPermutationThatNarrowsAShuffledMatrix) {
@@ -183,6 +185,34 @@ TEST(CoarseNumbering, RefreshOnTheSameMatrixKeepsTheNumberedLevels) {
   for (int k = 0; k < h.num_levels(); ++k) {
     EXPECT_EQ(h.level(k).a.col, before[k].col) << k;
     EXPECT_EQ(h.level(k).a.val, before[k].val) << k;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CoarseNumbering, IdentityRemapOfARenumberedHierarchyIsItsFreshSetup) {
+  // The reuse path (hierarchy_remap.cpp) recomputes the levels from the passes, whose numbers
+  // carry the order: a remap onto a scaled copy is the fresh renumbered setup of that copy.
+  const CsrMatrix a = pamg::gallery::perturbed_poisson2d(70, 70, 0.3, 8);
+  pamg::Hierarchy h(a.view(), numbered(CoarseNumbering::rcm));
+  ASSERT_GE(h.num_levels(), 3);
+  std::vector<index_t> identity(static_cast<std::size_t>(a.rows));
+  std::iota(identity.begin(), identity.end(), 0);
+  CsrMatrix scaled = a;
+  for (double& v : scaled.val) v *= 1.7;
+  ASSERT_TRUE(h.remap(scaled.view(), identity));
+  pamg::Hierarchy fresh(scaled.view(), numbered(CoarseNumbering::rcm));
+  ASSERT_EQ(h.num_levels(), fresh.num_levels());
+  for (int k = 0; k < h.num_levels(); ++k) {
+    EXPECT_EQ(h.level(k).a.row_ptr, fresh.level(k).a.row_ptr) << k;
+    EXPECT_EQ(h.level(k).a.col, fresh.level(k).a.col) << k;
+    ASSERT_EQ(h.level(k).a.val.size(), fresh.level(k).a.val.size());
+    for (std::size_t q = 0; q < h.level(k).a.val.size(); ++q)
+      ASSERT_NEAR(h.level(k).a.val[q], fresh.level(k).a.val[q],
+                  1e-12 * std::abs(fresh.level(k).a.val[q]) + 1e-14)
+          << k;
   }
 }
 
