@@ -90,6 +90,12 @@ if(PAMG_BUILD_TESTS AND TARGET pamg::particles)
             --levels-csv ${CMAKE_CURRENT_BINARY_DIR}/smoke/cycle_cost_levels.csv)
   set_tests_properties(bench.cycle_cost_smoke PROPERTIES LABELS bench
     PASS_REGULAR_EXPRESSION "wrote .*cycle_cost.csv" ENVIRONMENT "OMP_NUM_THREADS=2")
+  # coarse-locality at a tiny size, every numbering, so that the driver cannot rot.
+  add_test(NAME bench.coarse_locality_smoke
+    COMMAND pamg-bench coarse-locality --n 20000 --repeats 1 --numbering first-row,centroid,rcm
+            --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke/coarse_locality.csv)
+  set_tests_properties(bench.coarse_locality_smoke PROPERTIES LABELS bench
+    PASS_REGULAR_EXPRESSION "wrote .*coarse_locality.csv" ENVIRONMENT "OMP_NUM_THREADS=2")
   # Every variant and every solver at tiny sizes, so that the scaling study cannot rot. Solver
   # failures on the hard variants are results (exit 1 is expected there); the run must finish
   # and write both CSVs, so the test passes on the driver's closing line.

@@ -35,6 +35,7 @@ namespace {
 
 struct Options {
   std::string matrix, numbering = "first-row,rcm", csv, commit;
+  long long n = 0;  // without --matrix: the 2D 5-point Poisson matrix of about n rows
   int repeats = 7;
   bool solve = true;
 };
@@ -81,7 +82,9 @@ LevelCase make_case(const std::string& variant, int level, CsrMatrix a, int bloc
 
 int run(const Options& o) {
   const Machine m = describe_machine(o.commit);
-  const CsrMatrix a = read_matrix(o.matrix);
+  if (o.matrix.empty() && o.n <= 0) throw Error("coarse-locality: give --matrix FILE or --n ROWS");
+  const CsrMatrix a =
+      o.matrix.empty() ? std::move(make_problem("poisson2d", o.n).a) : read_matrix(o.matrix);
   const std::vector<std::string> names = split_list(o.numbering);
   if (names.empty()) throw Error("coarse-locality: --numbering names no numbering");
   const Params params;
@@ -120,7 +123,8 @@ int run(const Options& o) {
       c.sweep_cpu = std::min(c.sweep_cpu, (cpu_now() - c0) / inner);
     }
   CsvComments comments = machine_comments("pamg-bench coarse-locality", m);
-  comments.push_back({"matrix", o.matrix});
+  comments.push_back(
+      {"matrix", o.matrix.empty() ? "poisson2d, " + std::to_string(a.rows) + " rows" : o.matrix});
   CsvWriter csv(o.csv, comments,
                 {"variant", "level", "rows", "nnz", "colors", "mean_offset", "lines_per_entry",
                  "far_fraction", "spmv_cpu_ns_per_entry", "sweep_cpu_ns_per_entry", "setup_cpu_s",
@@ -172,7 +176,8 @@ void add_coarse_locality(CLI::App& app, int& exit_code) {
   CLI::App* sub = app.add_subcommand(
       "coarse-locality",
       "gather locality and per-entry cost of each level under coarse numberings");
-  sub->add_option("--matrix", o->matrix, "matrix file (Matrix Market or PETSc)")->required();
+  sub->add_option("--matrix", o->matrix, "matrix file (Matrix Market or PETSc)");
+  sub->add_option("--n", o->n, "without --matrix: 2D 5-point Poisson of about this many rows");
   sub->add_option("--numbering", o->numbering,
                   "comma list of coarse numberings: first-row, centroid, rcm")
       ->capture_default_str();
