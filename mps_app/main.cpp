@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   pamg::mps::verify::add_commands(app);
   pamg::mps::dam_break::add_command(app);
   pamg::mps::hybrid::add_command(app);
+  pamg::mps::hybrid::add_thin_layer_command(app);
   pamg::mps::tank::add_command(app);
   try {
     app.parse(argc, argv);

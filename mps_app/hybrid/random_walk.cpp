@@ -70,13 +70,33 @@ void reflect_move(const ChannelGrid& g, double& x, double& y, double dx, double 
   y = ny;
 }
 
+bool walker_step(const FlowField& flow, double dt, double sd, WalkerRng& rng, double& x, double& y,
+                 double& y_cross) {
+  const auto& g = *flow.grid;
+  const double L = g.length();
+  double u1, v1, u2, v2;
+  pollock_velocity(flow, x, y, u1, v1);
+  const double ex = sd * rng.normal(), ey = sd * rng.normal();
+  double xp = x, yp = y;
+  reflect_move(g, xp, yp, u1 * dt + ex, v1 * dt + ey);
+  if (xp >= L) xp = L - 1e-12;  // the predictor only samples the velocity
+  pollock_velocity(flow, xp, yp, u2, v2);
+  const double ox = x, oy = y;
+  reflect_move(g, x, y, 0.5 * (u1 + u2) * dt + ex, 0.5 * (v1 + v2) * dt + ey);
+  if (x < L) return false;
+  // The crossing height by linear interpolation along the step.
+  const double f = (L - ox) / (x - ox);
+  y_cross = oy + f * (y - oy);
+  return true;
+}
+
 RandomWalkResult run_random_walk(const FlowField& flow, const RandomWalkParams& p, HybridCheckpoints* ck) {
   if (!(p.peclet > 0.0 && std::isfinite(p.peclet))) throw Error("hybrid mc: peclet must be positive");
   if (p.walkers < p.batches || p.batches < 1) throw Error("hybrid mc: walkers must be >= batches >= 1");
   if (!(p.courant > 0.0 && p.courant <= 0.5)) throw Error("hybrid mc: courant must be in (0, 0.5]");
   const auto t0 = std::chrono::steady_clock::now();
   const auto& g = *flow.grid;
-  const double h = g.h(), w = g.params().width, diff = 1.0 / p.peclet, L = g.length();
+  const double h = g.h(), w = g.params().width, diff = 1.0 / p.peclet;
   double umax = 0.0;
   for (double u : flow.u) umax = std::max(umax, std::abs(u));
   for (double v : flow.v) umax = std::max(umax, std::abs(v));
@@ -117,19 +137,7 @@ RandomWalkResult run_random_walk(const FlowField& flow, const RandomWalkParams& 
         my_visits[cellk] += 1.0;
         my_c[cellk] += c;
       }
-      double u1, v1, u2, v2;
-      pollock_velocity(flow, x, y, u1, v1);
-      const double ex = sd * rng.normal(), ey = sd * rng.normal();
-      double xp = x, yp = y;
-      reflect_move(g, xp, yp, u1 * dt + ex, v1 * dt + ey);
-      if (xp >= L) xp = L - 1e-12;  // the predictor only samples the velocity
-      pollock_velocity(flow, xp, yp, u2, v2);
-      const double ox = x, oy = y;
-      reflect_move(g, x, y, 0.5 * (u1 + u2) * dt + ex, 0.5 * (v1 + v2) * dt + ey);
-      if (x >= L) {
-        // The crossing height by linear interpolation along the step.
-        const double f = (L - ox) / (x - ox);
-        ys[k] = oy + f * (y - oy);
+      if (walker_step(flow, dt, sd, rng, x, y, ys[k])) {
         cs[k] = c;
         break;
       }

@@ -25,6 +25,15 @@ void pollock_velocity(const FlowField& f, double x, double y, double& u, double&
 void reflect_move(const ChannelGrid& g, double& x, double& y, double dx, double dy,
                   bool inlet_reflects = true);
 
+class WalkerRng;
+
+// One walker step: Heun drift in the Pollock velocity with one Gaussian increment of standard
+// deviation sd per component, reflecting walls. True when it crossed the outlet x = L, with the
+// crossing height (linear along the step) in y_cross. run_random_walk's step, shared with the
+// thin-layer check (hybrid/thin_layer.hpp).
+bool walker_step(const FlowField& flow, double dt, double sd, WalkerRng& rng, double& x, double& y,
+                 double& y_cross);
+
 struct RandomWalkParams {
   double peclet = 1e4;
   long long walkers = 40000;
