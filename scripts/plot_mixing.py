@@ -57,7 +57,7 @@ def walkers(r):
 
 def label(r):
     if r["bins"] != "100":
-        return f"{r['method']}, {r['bins']} outlet bins (s13, s14; the others: 100)"
+        return f"{r['method']}, {r['bins']} outlet bins (s13-s15; the others: 100)"
     if r["method"] == "hybrid" and FINAL in os.path.basename(r["run"]):
         return "hybrid, lane start (s10): w/16 at 1e2-1e3, lanes w/48, w/160, w/768 at 1e4-1e6"
     if r["method"] == "mc" and (FINAL in os.path.basename(r["run"]) or MORE_MC in os.path.basename(r["run"])):
