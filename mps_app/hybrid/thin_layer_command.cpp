@@ -44,7 +44,7 @@ int run_thin(const ThinOptions& o) {
   const ChannelGrid grid(s.channel, s.resolution);
   const FlowField flow = solve_flow(grid, s.flow, false);
   const StreamFunction psi(flow);
-  const double w = grid.params().width, h = grid.h(), L = grid.length();
+  const double w = grid.params().width, h = grid.h();
   const double Q = psi(Vec2g(0.0, w)) - psi(Vec2g(0.0, 0.0));
   const Vec2g start(1e-9 * h, 0.5 * w);
   double umax = 0.0;  // MC's step: its courant h / u_max of the MAC faces
@@ -118,7 +118,6 @@ int run_thin(const ThinOptions& o) {
     row("walkers", "pollock", step.str(), dt, r.crossed, r.mean_time, r.var_psi / (2 * D),
         r.var_error / (2 * D), 0.0, 0.0, psi(start), r.mean_psi);
   }
-  (void)L;
   return 0;
 }
 }  // namespace
