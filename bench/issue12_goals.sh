@@ -2,8 +2,8 @@
 # Issue 12's four closing-note measurements in one run, at 1 and 2 threads (2 threads bound:
 # OMP_PROC_BIND=true OMP_PLACES=cores), back to back:
 #   seed    the seed's problem (pamg-gen mps-poisson2d --jitter 0.3 --radius 2.1) with
-#           pamg-solve: PA-AMG/BiCGSTAB (the default) and PA-AMG with --precond auto --solver
-#           auto against BoomerAMG/BiCGSTAB (goal >= 2x at 1 thread)
+#           pamg-solve: PA-AMG/BiCGSTAB (the default before session 11) and PA-AMG with --precond auto --solver
+#           auto (the default since) against BoomerAMG/BiCGSTAB (goal >= 2x at 1 thread)
 #   suite   pamg-bench suite: PA-AMG (BiCGSTAB and auto) against the faster BoomerAMG mode
 #           (BiCGSTAB or PCG), geometric mean >= 1.5x, no family below 0.8x
 #   setup   pamg-bench setup-profile on the seed's matrix: setup in fine SpMV-equivalents (<= 15)
@@ -149,7 +149,7 @@ for t in 1 2; do
   echo "== issue12_goals ($size): $t thread(s), load $(cut -d' ' -f1 /proc/loadavg)" >&2
   # 1. The seed's problem: rounds alternate the configurations (a shared machine drifts).
   for ((r = 1; r <= rounds; ++r)); do
-    seed_run "$r" pa-amg "$t" --precond pa-amg
+    seed_run "$r" pa-amg "$t" --precond pa-amg --solver bicgstab  # the default before session 11
     seed_run "$r" pa-amg-auto "$t" --precond auto --solver auto
     seed_run "$r" boomeramg "$t" --precond boomeramg
   done

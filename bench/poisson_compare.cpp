@@ -67,6 +67,7 @@ int run(const Options& o) {
   params.krylov.tolerance = o.tolerance;
   params.krylov.max_iterations = o.max_iterations;
   params.verbosity = o.verbosity;
+  params.krylov.method = KrylovMethod::bicgstab;  // the compared method (docs/solver.md tables)
 
   // Names are checked before the (possibly large) problem is generated.
   std::vector<std::string> names;

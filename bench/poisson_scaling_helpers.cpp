@@ -60,6 +60,9 @@ std::unique_ptr<Backend> make_solver(const std::string& name, const Options& o, 
   p.krylov.tolerance = tol;
   p.krylov.max_iterations = o.max_iterations;
   p.verbosity = o.verbosity;
+  // pa-amg, none, direct, BoomerAMG: BiCGSTAB, as measured in docs/solver-scaling.md (the
+  // library's default before session 11; `auto` picks FCG around PA-AMG for symmetric A).
+  p.krylov.method = KrylovMethod::bicgstab;
   if (name == "pa-amg-fcg" || name == "pa-amg-gcr") {
     p.krylov.method = name == "pa-amg-fcg" ? KrylovMethod::fcg : KrylovMethod::gcr;
     return make_backend("pa-amg", p);

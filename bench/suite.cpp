@@ -99,8 +99,27 @@ SuiteProblem make_suite_problem(const std::string& family, long long n, double j
   return out;
 }
 
+// "pa-amg-exact:7" -> 7; "pa-amg-exact" -> 6.5 (the bound of the flat runs of session 10).
+double exact_bound(const std::string& name) {
+  const auto colon = name.find(':');
+  if (colon == std::string::npos) return 6.5;
+  const std::string s = name.substr(colon + 1);
+  std::size_t used = 0;
+  double kappa = NAN;
+  try {
+    kappa = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != s.size() || !(kappa > 1.0))
+    throw Error("suite: solver '" + name + "': the bound after 'pa-amg-exact:' must be a number > 1");
+  return kappa;
+}
+
+// pa-amg: BiCGSTAB around the adaptive K-cycle (the library's default before session 11).
 // pa-amg-flex: the flexible outer method, FCG for a symmetric matrix, GCR otherwise.
-// pa-amg-auto: what `pamg-solve --precond auto --solver auto` does (docs/solver.md, "Choice by
+// pa-amg-auto: what `pamg-solve --precond auto --solver auto` does, the library's default since
+// session 11 (docs/solver.md, "Choice by
 // size and kind"). pa-amg-fixed: BiCGSTAB with CycleParams::fixed_coefficients (a linear
 // cycle). boomeramg-pcg: BoomerAMG in hypre's PCG (symmetric matrices only).
 std::unique_ptr<Backend> make_suite_backend(const std::string& name, const SuiteOptions& o,
@@ -114,7 +133,19 @@ std::unique_ptr<Backend> make_suite_backend(const std::string& name, const Suite
     return make_backend("pa-amg", p);
   }
   if (name == "pa-amg-fixed") {  // BiCGSTAB around the K-cycle with fixed coefficients
+    p.krylov.method = KrylovMethod::bicgstab;
     p.cycle.fixed_coefficients = true;
+    return make_backend("pa-amg", p);
+  }
+  // pa-amg-exact[:kappa]: session 10's flat BiCGSTAB configuration (docs/solver.md, "BiCGSTAB
+  // flatness"): BiCGSTAB around the fixed-coefficient cycle on quality pairing whose unions of
+  // two pairs pass AGMG's exact mu(G) check, kappa_bar = 6.5 unless given after the colon.
+  if (name == "pa-amg-exact" || name.starts_with("pa-amg-exact:")) {
+    p.krylov.method = KrylovMethod::bicgstab;
+    p.cycle.fixed_coefficients = true;
+    p.hierarchy.aggregation.kind = AggregationKind::quality;
+    p.hierarchy.aggregation.exact_quality = true;
+    p.hierarchy.aggregation.quality_bound = exact_bound(name);
     return make_backend("pa-amg", p);
   }
   if (name == "pa-amg-auto" || name == "pa-amg-auto-point") {
@@ -128,6 +159,9 @@ std::unique_ptr<Backend> make_suite_backend(const std::string& name, const Suite
     return make_backend("boomeramg", p);
   }
   if (name == "eigen-ilut") return make_eigen_ilut_backend(p);
+  // pa-amg: PA-AMG/BiCGSTAB with the adaptive cycle, the library's default before session 11
+  // (the default is now pa-amg-auto's); BiCGSTAB for none, direct and BoomerAMG as before.
+  if (p.krylov.method == KrylovMethod::automatic) p.krylov.method = KrylovMethod::bicgstab;
   return make_backend(name, p);
 }
 
@@ -289,7 +323,7 @@ void add_suite(CLI::App& app, int& exit_code) {
   sub->add_option("--sizes", o->sizes, "comma list of row counts (nearest grid/lattice)")
       ->capture_default_str();
   sub->add_option("--solvers", o->solvers,
-                  "pa-amg, pa-amg-flex (FCG/GCR), pa-amg-fixed (BiCGSTAB, fixed-coefficient cycle), pa-amg-auto (--precond auto --solver auto), pa-amg-auto-point (the same without the line smoother), boomeramg, boomeramg-pcg, boomeramg-default, "
+                  "pa-amg (BiCGSTAB: the default before session 11), pa-amg-flex (FCG/GCR), pa-amg-fixed (BiCGSTAB, fixed-coefficient cycle), pa-amg-auto (--precond auto --solver auto: the default), pa-amg-auto-point (the same without the line smoother), pa-amg-exact[:kappa] (BiCGSTAB, fixed coefficients, quality pairing with the exact check, kappa_bar 6.5 by default), boomeramg, boomeramg-pcg, boomeramg-default, "
                   "eigen-ilut, none, direct")
       ->capture_default_str();
   sub->add_option("--aggregation", o->aggregations,

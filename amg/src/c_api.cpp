@@ -15,7 +15,6 @@
 #include <string>
 
 #include "pamg/error.hpp"
-#include "pamg/krylov.hpp"
 #include "pamg/report.hpp"
 #include "pamg/solver.hpp"
 #include "pamg/vector_ops.hpp"
@@ -59,7 +58,10 @@ int guarded(const char* function, Body body) noexcept {
 }  // namespace
 
 struct pamg_solver {
-  explicit pamg_solver(const pamg::CsrView& a) : solver(a) {}
+  explicit pamg_solver(const pamg::CsrView& a) : solver(a, params) {}
+  // What the caller asked for (the library's defaults, then the setters): a setter sets up
+  // again from these, not from solver.params(), where `auto` has been resolved.
+  pamg::Params params;
   pamg::Solver solver;
 };
 
@@ -108,19 +110,42 @@ int pamg_solver_solve(pamg_solver* s, const double* b, double* x, double tol, in
     const std::span<double> xs(x, n);
     require(pamg::all_finite(bs), f, "b holds NaN or Inf");
     require(pamg::all_finite(xs), f, "the initial guess x holds NaN or Inf");
-    // Solver has no per-solve tolerance, so the Krylov method runs here with a copy of the
-    // solver's Krylov settings and the caller's tolerance and cap on the solver's preconditioner.
-    pamg::KrylovParams krylov = s->solver.params().krylov;
+    // The caller's tolerance and cap for this solve; Solver::solve resolves the automatic
+    // method, undoes an equilibration and falls back from an unconverged unpreconditioned
+    // solve (the library's default `auto`) as it does for C++ callers.
+    pamg::KrylovParams& krylov = s->solver.mutable_params().krylov;
     krylov.tolerance = tol;
     krylov.max_iterations = max_iter;
-    pamg::SolveReport report;
-    pamg::krylov_solve(a, s->solver.preconditioner(), bs, xs, krylov, report,
-                       s->solver.params().verbosity);
+    const pamg::SolveReport report = s->solver.solve(bs, xs);
     if (iterations != nullptr) *iterations = report.iterations;
     if (rel_residual != nullptr) *rel_residual = report.relative_residual;
     if (!report.converged)
       last_error = std::string(f) + ": not converged: " + std::string(pamg::to_string(report.reason));
     return report.converged ? 0 : 1;
+  });
+}
+
+int pamg_solver_set_exact_quality(pamg_solver* s, int exact, double quality_bound) {
+  return guarded("pamg_solver_set_exact_quality", [&] {
+    const char* f = "pamg_solver_set_exact_quality";
+    require(s != nullptr, f, "solver is NULL");
+    require(exact == 0 || exact == 1, f, "exact = " + std::to_string(exact) + " must be 0 or 1");
+    require(quality_bound == 0.0 || (std::isfinite(quality_bound) && quality_bound > 1.0), f,
+            "quality_bound = " + std::to_string(quality_bound) +
+                " must be 0 (keep the current bound) or a number > 1");
+    pamg::Params p = s->params;
+    pamg::AggregationParams& agg = p.hierarchy.aggregation;
+    // On: quality pairing with the check, whatever the automatic rule would pick. Off: the
+    // check off and the pairing left to the automatic rule.
+    agg.kind = exact == 1 ? pamg::AggregationKind::quality : pamg::AggregationKind::automatic;
+    agg.exact_quality = exact == 1;
+    if (quality_bound != 0.0) agg.quality_bound = quality_bound;
+    // A new setup from the matrix the solver holds (copied: the old solver owns it until the
+    // new one replaces it); on failure the old solver stays as it was.
+    pamg::Solver fresh(s->solver.matrix(), p);
+    s->solver = std::move(fresh);
+    s->params = p;
+    return 0;
   });
 }
 

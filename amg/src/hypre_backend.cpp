@@ -122,8 +122,10 @@ class BoomerAmgBackend final : public Backend {
  public:
   BoomerAmgBackend(std::string name, const BoomerAmgOptions& options, const Params& params)
       : name_(std::move(name)), options_(options), params_(params) {
+    // automatic (the library's default since session 11): BiCGSTAB, hypre's default as before.
+    if (params_.krylov.method == KrylovMethod::automatic) params_.krylov.method = KrylovMethod::bicgstab;
     if (params_.krylov.method != KrylovMethod::bicgstab && params_.krylov.method != KrylovMethod::cg)
-      throw Error("backend " + name_ + ": only the Krylov methods bicgstab and cg are wired to hypre (got " +
+      throw Error("backend " + name_ + ": only the Krylov methods bicgstab, cg and auto (bicgstab) are wired to hypre (got " +
                   std::string(to_string(params_.krylov.method)) + ")");
     if (!(params_.krylov.tolerance > 0.0) || params_.krylov.max_iterations < 1)
       throw Error("backend " + name_ + ": the tolerance must be > 0 and max_iterations >= 1");

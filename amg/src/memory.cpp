@@ -64,7 +64,7 @@ MemoryEstimate estimate_solve_memory(const MatrixFileInfo& file, std::string_vie
   e.read_bytes += static_cast<std::uint64_t>(process_base_bytes);
   const double vectors = 8.0 * solve_vectors_per_row * n;
   double setup = 0, solve = 0;
-  if (backend == "pa-amg") {
+  if (backend == "pa-amg" || backend == "auto") {  // auto: PA-AMG from 1700 rows, less below
     const double hierarchy = (hierarchy_per_nonzero + cycle_restricted_per_nonzero) * nnz +
                              hierarchy_per_row * n;
     // Moved in, A becomes the hierarchy's finest level (Hierarchy(CsrMatrix&&)): no CSR beside

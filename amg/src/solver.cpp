@@ -95,7 +95,8 @@ struct Solver::Impl {
   }
 
   // AggregationKind::automatic: quality pairing for a symmetric matrix under the automatic
-  // (flexible) method, plain pairing elsewhere. Measured in the suite at 10^5 rows, 1 thread,
+  // (flexible) method, quality pairing with the exact check for a non-symmetric matrix of at
+  // most kAutoExactQualityRowNonzeros per row under it (session 11), plain pairing elsewhere. Measured in the suite at 10^5 rows, 1 thread,
   // CPU time (docs/solver.md, "Choice by size and kind"): under FCG quality pairing was faster
   // on 7 of the 10 symmetric families (1.12x in geometric mean; 1.9x on 3D Poisson) and slower
   // on both non-symmetric ones; under BiCGSTAB it lost on 6 of the 12 (1.7x on aniso-1e-2).
@@ -117,7 +118,15 @@ struct Solver::Impl {
       }
       hp.symmetry = *tested ? Symmetry::symmetric : Symmetry::nonsymmetric;
     }
-    if (hp.symmetry == Symmetry::symmetric) hp.aggregation.kind = AggregationKind::quality;
+    if (hp.symmetry == Symmetry::symmetric) {
+      hp.aggregation.kind = AggregationKind::quality;
+    } else if (m.rows > 0 && static_cast<double>(m.nnz()) <=
+                                 kAutoExactQualityRowNonzeros * static_cast<double>(m.rows)) {
+      // Session 11: the exact check wins under the fixed-coefficient BiCGSTAB on narrow rows
+      // (convection-diffusion: 0.71-0.76x the CPU time), loses on wide ones (params.hpp).
+      hp.aggregation.kind = AggregationKind::quality;
+      hp.aggregation.exact_quality = true;
+    }
     return hp;
   }
 

@@ -38,8 +38,9 @@ struct Options {
   std::string output;
   double tol = pamg::KrylovParams{}.tolerance;
   int max_iter = pamg::KrylovParams{}.max_iterations;
-  std::string solver = "bicgstab";
-  std::string precond = "pa-amg";
+  // The library's defaults (`auto` since session 11; bicgstab and pa-amg before).
+  std::string solver{pamg::to_string(pamg::KrylovParams{}.method)};
+  std::string precond{pamg::to_string(pamg::Params{}.preconditioner)};
   int threads = 0;  // 0: OpenMP's default
   int coarse_size = pamg::HierarchyParams{}.coarse_size;
   long long coarse_nonzeros = pamg::HierarchyParams{}.coarse_nonzeros;
@@ -219,10 +220,14 @@ int main(int argc, char** argv) {
   app.add_option("--max-iter", o.max_iter, "iteration cap")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--solver", o.solver, "Krylov method")
+  app.add_option("--solver", o.solver,
+                 "Krylov method (auto: FCG around PA-AMG for a symmetric matrix, BiCGSTAB with "
+                 "the fixed-coefficient cycle otherwise, BiCGSTAB for the other backends)")
       ->capture_default_str()
       ->check(CLI::IsMember({"bicgstab", "cg", "fcg", "gcr", "auto"}));
-  app.add_option("--precond", o.precond, "backend: " + join(pamg::backend_names()))
+  app.add_option("--precond", o.precond,
+                 "backend: " + join(pamg::backend_names()) +
+                     " (auto: unpreconditioned below 1700 rows, pa-amg from there)")
       ->capture_default_str();
   app.add_option("--threads", o.threads, "OpenMP threads (default: OMP_NUM_THREADS)")
       ->check(CLI::PositiveNumber);
@@ -248,8 +253,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "symmetric", "nonsymmetric"}));
   app.add_option("--aggregation", o.aggregation,
                  "PA-AMG: pairwise (strongest coupling), quality (Napov-Notay: pairs of quality "
-                 "below --quality-bound only) or auto (quality for a symmetric matrix with "
-                 "--solver auto, pairwise otherwise)")
+                 "below --quality-bound only) or auto (with --solver auto: quality for a "
+                 "symmetric matrix, quality with the exact check for a non-symmetric one of at "
+                 "most 10 nonzeros per row; pairwise otherwise)")
       ->capture_default_str()
       ->check(CLI::IsMember({"pairwise", "quality", "auto"}));
   app.add_option("--quality-bound", o.quality_bound,

@@ -22,7 +22,10 @@ std::size_t restricted_bytes(const pamg::KCycle& cycle, int levels) {
 
 TEST(SetupMemory, SolverCountsTheCyclesRestrictedParts) {
   const pamg::CsrMatrix a = pamg::gallery::poisson2d(300, 300);
-  const pamg::Params p;
+  pamg::Params p;
+  // BiCGSTAB: the Solver's hierarchy and cycle are then the ones built here (under `auto`
+  // they would take quality pairing and the line smoother).
+  p.krylov.method = pamg::KrylovMethod::bicgstab;
   pamg::Hierarchy h(a.view(), p.hierarchy);
   pamg::KCycle cycle(h, p.cycle);
   ASSERT_GT(h.num_levels(), 2);
@@ -50,6 +53,7 @@ TEST(SetupMemory, TwoPreSweepsBuildNoRestrictedParts) {
   // the solver's count is the hierarchy's and the first sweep's ranges (8 bytes a row).
   const pamg::CsrMatrix a = pamg::gallery::poisson2d(200, 200);
   pamg::Params p;
+  p.krylov.method = pamg::KrylovMethod::bicgstab;  // as above
   p.cycle.pre_smooth = 2;
   pamg::Hierarchy h(a.view(), p.hierarchy);
   pamg::KCycle cycle(h, p.cycle);

@@ -123,6 +123,7 @@ TEST(SetupPasses, SolverValidatesOnceAndStillRejectsBadInput) {
   // own validation phase is then empty, and a bad matrix is still refused with its reason.
   const pamg::CsrMatrix a = pamg::gallery::poisson2d(30, 30);
   pamg::Params params;
+  params.preconditioner = pamg::PrecondKind::pa_amg;  // 900 rows: `auto` would not set it up
   pamg::Solver s(a.view(), params);
   double validate_seconds = -1;
   for (const auto& ph : s.hierarchy_info().setup_profile)

@@ -98,6 +98,17 @@ int main(void) {
   fprintf(stderr, "expected error: %s\n", pamg_last_error());
   col[7] = saved;
 
+  /* The exact quality check: set up again with it, still converging; bad values refused. */
+  memset(x, 0, n * sizeof *x);
+  CHECK(pamg_solver_set_exact_quality(s, 1, 6.5) == 0);
+  CHECK(pamg_solver_solve(s, b, x, 1e-9, 200, &iterations, &reported) == 0);
+  CHECK(relative_residual(n, row_ptr, col, val, b, x) <= 1e-8);
+  CHECK(pamg_solver_set_exact_quality(s, 3, 6.5) < 0);
+  CHECK(strstr(pamg_last_error(), "exact") != NULL);
+  CHECK(pamg_solver_set_exact_quality(s, 1, -1.0) < 0);
+  CHECK(pamg_solver_set_exact_quality(NULL, 0, 0.0) < 0);
+  CHECK(pamg_solver_set_exact_quality(s, 0, 0.0) == 0);
+
   /* A successful call clears the message. */
   memset(x, 0, n * sizeof *x);
   CHECK(pamg_solver_solve(s, b, x, 1e-8, 200, NULL, NULL) == 0);

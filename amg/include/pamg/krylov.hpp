@@ -15,10 +15,6 @@
 
 namespace pamg {
 
-// Restart length of the GCR that pamg::Solver picks for KrylovMethod::automatic, unless
-// KrylovParams::restart was changed from its default (docs/solver.md, "Choice by size and kind").
-inline constexpr int kAutoGcrRestart = 10;
-
 // The work vectors of krylov_solve, kept between solves (pamg::Solver owns one beside its
 // preconditioner): the first solve allocates them, later solves of the same size reuse them.
 // A fresh vector costs its first touch, a page fault per page (per huge page: a wait on the

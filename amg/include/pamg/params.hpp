@@ -7,21 +7,33 @@
 
 namespace pamg {
 
-// Outer Krylov method. automatic ("auto"): chosen by pamg::Solver from the matrix and the
-// preconditioner (docs/solver.md, "Choice by size and kind"); BiCGSTAB elsewhere.
+// Outer Krylov method. automatic ("auto", the default since session 11): chosen by
+// pamg::Solver from the matrix and the preconditioner (docs/solver.md, "Choice by size and
+// kind"); BiCGSTAB elsewhere (a krylov_solve called directly).
 enum class KrylovMethod { bicgstab, cg, fcg, gcr, automatic };
-// Preconditioner of the outer method. automatic ("auto"): unpreconditioned below
-// kAutoPrecondRows rows, PA-AMG from there (the crossover of docs/solver-scaling.md).
+// Preconditioner of the outer method. automatic ("auto", the default since session 11):
+// unpreconditioned below kAutoPrecondRows rows, PA-AMG from there (the crossover of
+// docs/solver-scaling.md).
 enum class PrecondKind { pa_amg, none, direct, automatic };
 inline constexpr long long kAutoPrecondRows = 1700;
+// AggregationKind::automatic under KrylovMethod::automatic, non-symmetric matrix: quality
+// pairing with the exact check (AggregationParams::exact_quality) when the matrix has at most
+// this many nonzeros per row on average (grid stencils: convection-diffusion's 5 took 0.71-0.76x
+// the CPU time of plain pairing at 10^5 and 4 * 10^5 rows), plain pairing above (the particle
+// matrices: LSMPS 2D's 30 and the tank's 108 per row, where the quality pass costs setup time
+// for the same iterations: 1.18-1.23x the CPU time on LSMPS, 1.4-2x the setup on the tank's
+// systems; docs/solver.md, "Session 11").
+inline constexpr double kAutoExactQualityRowNonzeros = 10.0;
 // Inner accelerator of the K-cycle: FCG assumes an SPD matrix, GCR works for any.
 enum class InnerKrylov { automatic, fcg, gcr };
 // How rows are paired: pairwise (Notay 2010: strongest negative coupling, in order of fewest
 // unmarked strong neighbours) or quality (Napov & Notay 2012: the neighbour of smallest pair
 // quality mu, and a pair only when mu < quality_bound; docs/solver.md, "Aggregation").
 // automatic ("auto", the default): chosen by pamg::Solver where it was measured faster: quality
-// for a symmetric matrix under KrylovMethod::automatic (FCG), pairwise everywhere else
-// (docs/solver.md, "Choice by size and kind"); a Hierarchy built directly takes it as pairwise.
+// for a symmetric matrix under KrylovMethod::automatic (FCG), quality with the exact check for a
+// non-symmetric one of narrow rows under it (kAutoExactQualityRowNonzeros), pairwise everywhere
+// else (docs/solver.md, "Choice by size and kind", "Session 11"); a Hierarchy built directly
+// takes it as pairwise.
 enum class AggregationKind { pairwise, quality, automatic };
 // Diagonal equilibration by pamg::Solver: the hierarchy and the Krylov method work on a scaled
 // matrix, while x, b and the reported residual stay the caller's (docs/solver.md, "Failure
@@ -110,11 +122,13 @@ struct CycleParams {
                                     // pseudo-random vector when the cycle is built: the cycle is
                                     // then a fixed linear operator, which BiCGSTAB and CG assume
                                     // (the adaptive K-cycle is not; docs/solver.md, "Fixed
-                                    // coefficients")
+                                    // coefficients"). false: the adaptive cycle, except that
+                                    // pamg::Solver fixes them for a non-symmetric matrix under
+                                    // KrylovMethod::automatic (its BiCGSTAB needs a linear cycle)
 };
 
 struct KrylovParams {
-  KrylovMethod method = KrylovMethod::bicgstab;
+  KrylovMethod method = KrylovMethod::automatic;  // bicgstab before session 11
   double tolerance = 1e-8;     // on ||b - A x|| / ||b||
   int max_iterations = 500;
   int restart = 30;            // GCR restart length
@@ -142,7 +156,7 @@ struct ReuseParams {
 };
 
 struct Params {
-  PrecondKind preconditioner = PrecondKind::pa_amg;
+  PrecondKind preconditioner = PrecondKind::automatic;  // pa_amg before session 11
   HierarchyParams hierarchy;
   CycleParams cycle;
   KrylovParams krylov;
