@@ -302,6 +302,9 @@ TEST(Reuse, SlowSolvesAndLargeChangesBringAFullSetup) {
     }
   pamg::Params p;
   p.reuse.enabled = true;
+  // BiCGSTAB on plain pairs, the case's method: under `auto` (the default since session 11) FCG
+  // with the line smoother solves on the carried aggregates fast (11 iterations, 14 on ax).
+  p.krylov.method = pamg::KrylovMethod::bicgstab;
   auto backend = pamg::make_backend("pa-amg", p);
   std::vector<double> b(ax.rows, 1.0), x(ax.rows, 0.0);
   std::vector<index_t> identity(ax.rows);
