@@ -30,6 +30,9 @@ FlowSolver<D>::FlowSolver(const pp::Walls<D>& walls, const FlowParams<D>& params
   if (!(params.spacing > 0.0)) throw Error("flow: spacing must be positive");
   if (!(params.dt > 0.0)) throw Error("flow: dt must be positive");
   if (!(params.rho > 0.0) || !(params.nu >= 0.0)) throw Error("flow: rho > 0 and nu >= 0 required");
+  if (!(params.pressure_stabilisation >= 0.0 && params.pressure_stabilisation < 1e3))
+    throw Error("flow: pressure_stabilisation must be in [0, 1000) (l0^2 / mu), got " +
+                std::to_string(params.pressure_stabilisation));
   if (!(params.pressure_keep >= 0.0 && params.pressure_keep <= 1.0))
     throw Error("flow: pressure_keep must be in [0, 1], got " + std::to_string(params.pressure_keep));
   mirrors_.set_line_of_sight(params.line_of_sight);
@@ -126,6 +129,8 @@ FlowStepInfo FlowSolver<D>::step() {
   std::vector<Vec<D>> ustar = u_;
   // Incremental: the last pressure's gradient (mirrors as in step 5) goes into the predictor.
   std::vector<Vec<D>> gradp_old;
+  std::vector<double> mirror_constant;  // p^n's mirror value minus its source's (consistent_increment)
+  std::vector<double> pn_all;  // p^n with its mirrors (the stabilising source)
   if (P.incremental) {
     std::vector<double> pall(all.size());
     std::copy(p_.begin(), p_.end(), pall.begin());
@@ -141,8 +146,14 @@ FlowStepInfo FlowSolver<D>::step() {
         pall[un + m] += gv[s].dot(mirrors[m].position - x_[s]);
       }
     }
+    if (P.consistent_increment) {
+      mirror_constant.resize(mirrors.size());
+      for (std::size_t m = 0; m < mirrors.size(); ++m)
+        mirror_constant[m] = pall[un + m] - p_[static_cast<std::size_t>(mirrors[m].source)];
+    }
     gradp_old.assign(all.size(), Vec<D>::Zero());
     pp::lsmps_gradient<D>(nbr, c, pall, gradp_old);
+    if (P.pressure_stabilisation > 0.0) pn_all = pall;
     for (std::size_t i = 0; i < un; ++i)
       if (prescribed_.empty() || !prescribed_[i]) ustar[i] -= (P.pressure_keep * dt / P.rho) * gradp_old[i];
   }
@@ -222,6 +233,22 @@ FlowStepInfo FlowSolver<D>::step() {
     // A prescribed particle's velocity is not corrected, so its row has no source: its pressure
     // only continues the field for the neighbours' gradients (an inflow buffer: Laplace p = 0).
     const bool given = !prescribed_.empty() && prescribed_[si];
+    if (!pn_all.empty()) {
+      // s = epsilon l0^2/mu (L p^n)_i, zero in wall rows when asked for (stabilisation_interior).
+      // Difference form: minus (D G p^n)_i, a mirror's G p^n its source's.
+      double lp = 0.0;
+      bool wall_row = false;
+      for (offset_t q = nbr.row_ptr[i]; q < nbr.row_ptr[i + 1]; ++q) {
+        const auto j = static_cast<std::size_t>(nbr.col[static_cast<std::size_t>(q)]);
+        lp += lap[static_cast<std::size_t>(q)] * (pn_all[j] - pn_all[si]);
+        if (P.stabilisation_difference) {
+          const auto sj = j < un ? j : static_cast<std::size_t>(mirrors[j - un].source);
+          lp -= c.gradient[static_cast<std::size_t>(q)].dot(gradp_old[sj] - gradp_old[si]);
+        }
+        wall_row = wall_row || j >= un;
+      }
+      if (!(P.stabilisation_interior && wall_row)) div -= P.pressure_stabilisation * l0 * l0 / (P.rho * P.nu) * lp;
+    }
     rhs[si] = given ? 0.0 : -(P.rho / dt) * div + density[si];
     if (!surface_[si] && !near_surface[si])
       info.density_error = std::max(info.density_error, std::abs(number_density[si] - n0_) / n0_);
@@ -235,8 +262,10 @@ FlowStepInfo FlowSolver<D>::step() {
   std::vector<double> b(mirrors.size());
   for (std::size_t m = 0; m < mirrors.size(); ++m) {
     images[m] = {mirrors[m].source, 1.0};
-    // The increment's mirrors are plain Neumann: the hydrostatic part is in p^n.
+    // The increment's mirrors are plain Neumann: the hydrostatic part is in p^n. Consistent: they
+    // carry the share 1 - theta of p^n's mirror constants that the fixed point's phi is of p.
     b[m] = P.incremental ? 0.0 : P.rho * P.gravity.dot(mirrors[m].position - x_[static_cast<std::size_t>(mirrors[m].source)]);
+    if (P.incremental && P.consistent_increment) b[m] = (1.0 - P.pressure_keep) * mirror_constant[m];
   }
   if (!P.incremental && P.wall_pressure == WallPressure::viscous && P.nu > 0.0 &&
       P.wall_bc == pp::VelocityBc::no_slip) {
@@ -270,7 +299,7 @@ FlowStepInfo FlowSolver<D>::step() {
   std::vector<double> pall(all.size());
   std::copy(phi.begin(), phi.end(), pall.begin());
   // The PPE's mirror values (b: hydrostatic, plus the viscous term when asked for; zero for the
-  // incremental correction, whose hydrostatic part is in p^n).
+  // incremental correction, whose hydrostatic part is in p^n, unless consistent_increment).
   for (std::size_t m = 0; m < mirrors.size(); ++m) pall[un + m] = phi[static_cast<std::size_t>(mirrors[m].source)] + b[m];
   std::vector<Vec<D>> grad(all.size(), Vec<D>::Zero());
   pp::lsmps_gradient<D>(nbr, c, pall, grad);

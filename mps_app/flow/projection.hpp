@@ -91,6 +91,29 @@ struct FlowParams {
                                  // minus the divergence of the gradient damping the pressure
                                  // modes that cut neighbourhoods leave (docs/tank.md, session 10).
                                  // In [0, 1]
+  bool consistent_increment = false;  // incremental only: the increment's mirrors carry (1 - theta)
+                                 // of p^n's mirror constants (hydrostatic and viscous wall terms)
+                                 // instead of plain Neumann ones. At the fixed point phi =
+                                 // (1 - theta) p, so grad phi = (1 - theta) grad p with p's wall
+                                 // closure: the momentum balance nu L u* = grad p / rho then holds
+                                 // with that closure whatever theta, and the stabilising term is
+                                 // (1 - theta) dt/rho (L - D G) p with the same closure in L and G
+                                 // (no dp/dn = 0 layer of weight 1 - theta). theta = 1: the same
+                                 // step either way (docs/tank.md, session 11)
+  double pressure_stabilisation = 0.0;  // incremental only: epsilon in l0^2 / mu. The PPE's source
+                                 // is that of div u* - s with s = epsilon l0^2/mu (L p^n) (p^n's wall
+                                 // closure), so the fixed point (phi = 0) is nu L u = grad p / rho,
+                                 // div u = s: a pressure-stabilised Stokes system whose coefficient
+                                 // does not depend on the pseudo time step, and whose momentum
+                                 // balance has no Neumann layer. A pressure mode that D G does not
+                                 // see is damped by 1 - epsilon (l0^2 / nu) / dt a step, as theta
+                                 // = 1 - that would (docs/tank.md, session 11). 0: none. >= 0
+  bool stabilisation_interior = false;  // s = 0 in the rows that see a wall mirror (the term only
+                                 // away from the walls, where the closure's error is)
+  bool stabilisation_difference = false;  // s = epsilon l0^2/mu (L - D G) p^n (the wide Laplacian
+                                 // minus the divergence of the gradient, mirrors of G p^n carrying
+                                 // their source's value): zero for a linear p whatever the wall
+                                 // closure, where L p^n alone is not zero next to a wall
   std::string backend = "pa-amg";
   double tolerance = 1e-8;
   bool fixed_cycle_coefficients = false;  // PA-AMG backends: the K-cycle's inner coefficients fixed

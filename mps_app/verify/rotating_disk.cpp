@@ -135,6 +135,14 @@ RotatingDiskResult run_rotating_disk(const RotatingDiskParams& p) {
   if (p.broadside && p.sphere) throw Error("verify rotating-disk: --broadside is a disk case, not with --sphere");
   if (p.broadside && p.moving)
     throw Error("verify rotating-disk: --broadside needs the fixed layout (the exact field turns with the disk)");
+  if (!(p.pressure_keep >= 0.0 && p.pressure_keep <= 1.0))
+    throw Error("verify rotating-disk: --pressure-keep must be in [0, 1], got " + std::to_string(p.pressure_keep));
+  if ((p.pressure_keep < 1.0 || p.consistent_increment || p.stabilisation > 0.0 || p.stabilisation_interior) &&
+      !p.incremental)
+    throw Error("verify rotating-disk: --pressure-keep, --consistent-increment and --stabilisation need --incremental");
+  if (!(p.stabilisation >= 0.0 && p.stabilisation < 1e3))
+    throw Error("verify rotating-disk: --stabilisation must be in [0, 1000) (l0^2 / mu), got " + std::to_string(p.stabilisation));
+  if (!(p.dt_l0 >= 0.0)) throw Error("verify rotating-disk: --dt-l0 must be positive (0: --dt)");
   const auto t0 = std::chrono::steady_clock::now();
   const double l0 = kA / p.resolution, re = p.radius * l0, nu = kOmega * kA * kA / p.reynolds;
   const double r_out = p.outer * kA, r_shell = r_out + re + 0.5 * l0;
@@ -173,7 +181,7 @@ RotatingDiskResult run_rotating_disk(const RotatingDiskParams& p) {
   r.particles = static_cast<long long>(x.size());
   r.prescribed = std::count(prescribed.begin(), prescribed.end(), std::uint8_t{1});
   r.l0 = l0;
-  r.dt = p.dt * kA * kA / nu;
+  r.dt = p.dt_l0 > 0.0 ? p.dt_l0 * l0 * l0 / nu : p.dt * kA * kA / nu;
   r.mu = kRho * nu;
   r.torque_exact = (p.sphere ? 8.0 * std::numbers::pi : 32.0 / 3.0) * r.mu * kOmega * std::pow(kA, 3);
   r.torque_exact_pressure = p.broadside ? r.torque_exact : 0.0;
@@ -190,6 +198,11 @@ RotatingDiskResult run_rotating_disk(const RotatingDiskParams& p) {
   fp.shifting_limit = p.shifting_limit;
   fp.backend = p.backend;
   fp.incremental = p.incremental;
+  fp.pressure_keep = p.pressure_keep;
+  fp.consistent_increment = p.consistent_increment;
+  fp.pressure_stabilisation = p.stabilisation;
+  fp.stabilisation_interior = p.stabilisation_interior;
+  fp.stabilisation_difference = p.stabilisation_difference;
   if (p.hydrostatic_wall) fp.wall_pressure = flow::WallPressure::hydrostatic;
   const std::vector<V3> lattice = x;
   flow::FlowSolver<3> solver(walls, fp, x, u);
@@ -231,9 +244,11 @@ RotatingDiskResult run_rotating_disk(const RotatingDiskParams& p) {
       r.torque_shells[k] = shell_torque(xs, us, solver.pressures(), r.mu, (1.5 + 0.5 * k) * kA, l0, l0, 2.5 * l0);
       r.torque_shells_exact[k] = shell_torque(xs, ue, pe, r.mu, (1.5 + 0.5 * k) * kA, l0, l0, 2.5 * l0);
     }
+    const double previous_change = r.max_change;
     r.max_change = 0.0;
     for (std::size_t i = 0; i < before.size(); ++i)
       if (!prescribed[i]) r.max_change = std::max(r.max_change, (solver.velocities()[i] - before[i]).norm() / (kOmega * kA));
+    r.growth = previous_change > 0.0 ? r.max_change / previous_change : 0.0;
     // The field over the interior at the solved positions.
     const double edges[5] = {0.0, p.sphere ? 0.25 : 0.4, p.sphere ? 0.5 : 0.8, p.sphere ? 1.0 : 1.2, 1e30};
     r.max_ratio = r.field_error = 0.0;

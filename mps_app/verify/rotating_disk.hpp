@@ -47,6 +47,12 @@ struct RotatingDiskParams {
   double fit_radius = 3.1;  // of the wall-stress fits, in l0
   bool stress_from_predicted = true;  // the torque from u* (false: the projected u)
   bool incremental = false;  // the flow solver's incremental pressure correction
+  double pressure_keep = 1.0;  // its kept pressure fraction theta (FlowParams::pressure_keep; < 1 needs incremental)
+  bool consistent_increment = false;  // FlowParams::consistent_increment (needs incremental)
+  double stabilisation = 0.0;  // FlowParams::pressure_stabilisation, l0^2 / mu (needs incremental)
+  bool stabilisation_interior = false;  // FlowParams::stabilisation_interior
+  bool stabilisation_difference = false;  // FlowParams::stabilisation_difference
+  double dt_l0 = 0.0;       // > 0: the time step in l0^2 / nu instead of dt (the tank's pseudo-time unit)
   bool hydrostatic_wall = false;  // the mirrors' pressure p_m = p_s (no viscous wall term)
   std::string backend = "pa-amg";
 };
@@ -74,6 +80,7 @@ struct RotatingDiskResult {
   double max_ratio = 0.0;              // largest u_phi / (Omega r) (> 1: faster than the body)
   double field_error = 0.0;            // RMS (u - u_exact) / (Omega a) inside R_out
   double max_change = 0.0;             // last step's largest |du| / (Omega a): 0 when steady
+  double growth = 0.0;                 // last max_change over the one before (the march's slowest mode)
   RotatingDiskBand bands[4];
   double seconds = 0.0;
   int steps = 0;

@@ -32,12 +32,18 @@ int run(const Options& o) {
   f << "# pamg-mps verify rotating-disk: " << (p.sphere ? "sphere" : p.broadside ? "thin disk about a diameter" : "thin disk") << ", thickness " << p.thickness
     << " l0, " << p.sides << " sides, R_out " << p.outer << " a, Re " << p.reynolds << ", dt " << p.dt
     << " a^2/nu x " << p.steps << ", " << (p.moving ? "moving" : "frozen") << " particles, shifting " << p.shifting
-    << (p.incremental ? ", incremental pressure" : "") << (p.hydrostatic_wall ? ", hydrostatic wall pressure" : "") << ", threads " << omp_get_max_threads() << "\n";
+    << (p.incremental ? ", incremental pressure, kept fraction " + std::to_string(p.pressure_keep) : std::string())
+    << (p.consistent_increment ? ", consistent increment mirrors" : "")
+    << (p.stabilisation > 0.0 ? ", stabilisation " + std::to_string(p.stabilisation) + " l0^2/mu" +
+                                    (p.stabilisation_interior ? " (rows without wall mirrors)" : "") +
+                                    (p.stabilisation_difference ? " (L - D G) p" : " L p")
+                              : std::string())
+    << (p.dt_l0 > 0.0 ? ", dt " + std::to_string(p.dt_l0) + " l0^2/nu (overrides the a^2/nu value)" : std::string()) << (p.hydrostatic_wall ? ", hydrostatic wall pressure" : "") << ", threads " << omp_get_max_threads() << "\n";
   f << "a_over_l0,particles,prescribed,mirrors,torque_exact,torque_exact_pressure,torque,torque_pressure,torque_rim,"
        "torque_fit_exact,torque_fit_exact_pressure,torque_shell_1_5a,torque_shell_2a,torque_shell_exact_1_5a,torque_shell_exact_2a,"
        "ratio_flow,ratio_fit_exact,max_ratio,field_error,max_change,inside,"
        "band0_measured,band0_exact,band1_measured,band1_exact,band2_measured,band2_exact,band3_measured,band3_exact,"
-       "seconds\n";
+       "seconds,pressure_keep,growth\n";
   nlohmann::json summary;
   summary["case"] = p.sphere ? "rotating-sphere" : p.broadside ? "rotating-disk-broadside" : "rotating-disk";
   for (double k : o.resolution) {
@@ -51,13 +57,15 @@ int run(const Options& o) {
       << r.torque_flow / r.torque_exact << ',' << r.torque_fit_exact / r.torque_exact << ',' << r.max_ratio << ','
       << r.field_error << ',' << r.max_change << ',' << r.inside;
     for (const auto& b : r.bands) f << ',' << b.measured << ',' << b.exact;
-    f << ',' << r.seconds << '\n';
+    f << ',' << r.seconds << ',' << p.pressure_keep << ',' << r.growth << '\n';
     std::printf("a/l0 %.3g: %lld particles (%lld prescribed), torque / exact %.4f (pressure part %.3g, rim %.3g), "
                 "fit on the exact field %.4f; max u_phi/(Omega r) %.3f, field error %.4f Omega a, last change %.2e, "
                 "%lld inside the body, %.1f s\n",
                 k, r.particles, r.prescribed, r.torque_flow / r.torque_exact, r.torque_flow_pressure / r.torque_exact,
                 r.torque_rim / r.torque_exact, r.torque_fit_exact / r.torque_exact, r.max_ratio, r.field_error,
                 r.max_change, r.inside, r.seconds);
+    std::printf("    dt %.4g a^2/nu, %d steps, growth of the last change %.4f\n", r.dt * r.mu, r.steps,  // rho = a = 1
+                r.growth);
     std::printf("    exact pressure part %.3g; fit on the exact field: pressure part %.4f; torque through the "
                 "spheres R = 1.5 a, 2 a (interior fits) / exact: %.4f, %.4f (on the exact field %.4f, %.4f)\n",
                 r.torque_exact_pressure / r.torque_exact, r.torque_fit_exact_pressure / r.torque_exact,
@@ -73,7 +81,11 @@ int run(const Options& o) {
                           {"shell_ratio_1_5a", r.torque_shells[0] / r.torque_exact},
                           {"shell_ratio_2a", r.torque_shells[1] / r.torque_exact},
                           {"fit_ratio_exact_field", r.torque_fit_exact / r.torque_exact},
-                          {"max_ratio", r.max_ratio}, {"field_error", r.field_error}, {"inside", r.inside}};
+                          {"max_ratio", r.max_ratio}, {"field_error", r.field_error}, {"inside", r.inside},
+                          {"pressure_keep", p.pressure_keep}, {"consistent_increment", p.consistent_increment},
+                          {"stabilisation", p.stabilisation}, {"stabilisation_interior", p.stabilisation_interior},
+                          {"stabilisation_difference", p.stabilisation_difference},
+                          {"dt", r.dt}, {"steps", r.steps}, {"max_change", r.max_change}, {"growth", r.growth}};
     summary["runs"].push_back(row);
   }
   std::ofstream(o.out + "/summary.json") << summary.dump(2) << '\n';
@@ -90,6 +102,19 @@ void add_rotating_disk_command(CLI::App& verify) {
   c->add_option("--resolution", o->resolution, "a / l0 (one run each)")->check(CLI::Range(1.0, 40.0));
   c->add_flag("--sphere", o->p.sphere, "a sphere instead of the disk");
   c->add_flag("--incremental", o->p.incremental, "the flow solver's incremental pressure correction");
+  c->add_option("--pressure-keep", o->p.pressure_keep,
+                 "kept pressure fraction theta of the incremental step (FlowParams::pressure_keep; < 1 needs --incremental)")
+      ->check(CLI::Range(0.0, 1.0));
+  c->add_flag("--consistent-increment", o->p.consistent_increment,
+              "the increment's mirrors carry (1 - theta) of p^n's wall closure (needs --incremental)");
+  c->add_option("--stabilisation", o->p.stabilisation,
+                 "pressure stabilisation epsilon in l0^2 / mu: div u = epsilon (L p) at the fixed point (needs --incremental)")
+      ->check(CLI::Range(0.0, 999.0));
+  c->add_flag("--stabilisation-interior", o->p.stabilisation_interior,
+              "the stabilisation only in rows that see no wall mirror");
+  c->add_flag("--stabilisation-difference", o->p.stabilisation_difference,
+              "the stabilisation as epsilon (L - D G) p instead of epsilon L p");
+  c->add_option("--dt-l0", o->p.dt_l0, "time step in l0^2 / nu (overrides --dt; the tank's unit)")->check(CLI::Range(1e-6, 1e6));
   c->add_flag("--hydrostatic-wall", o->p.hydrostatic_wall,
               "mirror pressures p_m = p_s (the flow solver's hydrostatic wall condition) instead of the viscous one");
   c->add_flag("--broadside", o->p.broadside, "the disk turning about a diameter (its faces push the liquid)");
