@@ -64,6 +64,10 @@ void balance_command(const Options& o) {
   for (const auto& c : b.control)
     std::printf("through the cylinder r = %.4g m (%ld particles): %.5g N m (%.5g through it, %.5g on the bottom and lid "
                 "inside)\n", c.radius, c.shell_particles, c.drive, c.through, c.walls);
+  for (const auto& [name, t] : b.parts)
+    std::printf("on the %s: %.5g N m (pressure %.4g, viscous %.4g)\n", name.c_str(), t.total, t.pressure, t.viscous);
+  std::printf("the baffles' pressure torque from the nearest particle in front of each face point: %.5g N m\n",
+              b.baffles_nearest_pressure);
 }
 }  // namespace
 

@@ -102,6 +102,10 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
     // pile up in the incremental pressure); the pseudo-time step in l0^2/nu.
     fp.incremental = true;
     fp.pressure_keep = s.qs_pressure_keep;
+    fp.consistent_increment = s.qs_increment_wall == "consistent";
+    fp.pressure_stabilisation = s.qs_stabilisation;
+    fp.stabilisation_interior = s.qs_stabilisation_rows == "interior";
+    fp.stabilisation_difference = s.qs_stabilisation_form == "difference";
     fp.shifting = 0.0;
     fp.density_relaxation = 0.0;
     fp.dt = s.qs_dt * st.spacing * st.spacing / fp.nu;
@@ -232,7 +236,15 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
     char name[64];
     std::snprintf(name, sizeof name, "/liquid_angle_%02d.vtu", k);
     pp::write_vtu<3>(o.out + name, particle_set(st));
-    if (k + 1 == s.qs_angles) pp::write_csv<3>(o.out + "/liquid_final.csv", particle_set(st));
+    if (k + 1 == s.qs_angles) {
+      pp::write_csv<3>(o.out + "/liquid_final.csv", particle_set(st));
+      // The predicted u* (no-slip through the mirrors; the projected u slips by (1 - theta) dt/rho
+      // grad phi when theta < 1): `--torque-balance` on it tells the wall fits' reading apart.
+      const std::vector<pp::Vec<3>> projected = st.velocity;
+      st.velocity = solver.predicted();
+      pp::write_csv<3>(o.out + "/liquid_final_predicted.csv", particle_set(st));
+      st.velocity = projected;
+    }
     {
       // The last step's change per particle: where a mode that still grows sits.
       std::snprintf(name, sizeof name, "/change_angle_%02d.csv", k);
@@ -299,6 +311,10 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
       {"mode", "quasi_static"},
       {"acceleration", s.qs_acceleration},
       {"pressure_keep", s.qs_pressure_keep},
+      {"increment_wall", s.qs_increment_wall},
+      {"stabilisation", s.qs_stabilisation},
+      {"stabilisation_rows", s.qs_stabilisation_rows},
+      {"stabilisation_form", s.qs_stabilisation_form},
       {"np_re_route", "control cylinders (mean of np_re_control)"},
       {"np_re_wall", drive * np_of * s.reynolds},
       {"torque_wall", drive},

@@ -129,6 +129,15 @@ void Scene::validate() const {
   require(qs_fill_min_spacing >= 0.3 && qs_fill_min_spacing <= 0.95, "quasi_static.fill_min_spacing",
           qs_fill_min_spacing, "[0.3, 0.95] l0");
   require(qs_pressure_keep >= 0 && qs_pressure_keep <= 1, "quasi_static.pressure_keep", qs_pressure_keep, "[0, 1]");
+  if (qs_increment_wall != "neumann" && qs_increment_wall != "consistent")
+    throw Error("tank: quasi_static.increment_wall = '" + qs_increment_wall + "' is not one of neumann, consistent");
+  require(qs_stabilisation >= 0 && qs_stabilisation < 1000, "quasi_static.stabilisation", qs_stabilisation,
+          "[0, 1000) l0^2/mu");
+  if (qs_stabilisation_rows != "all" && qs_stabilisation_rows != "interior")
+    throw Error("tank: quasi_static.stabilisation_rows = '" + qs_stabilisation_rows + "' is not one of all, interior");
+  if (qs_stabilisation_form != "laplacian" && qs_stabilisation_form != "difference")
+    throw Error("tank: quasi_static.stabilisation_form = '" + qs_stabilisation_form +
+                "' is not one of laplacian, difference");
   require(vtu_per_revolution >= 0 && vtu_per_revolution <= 1000, "output.vtu_per_revolution",
           vtu_per_revolution, "0 to 1000");
   // The thinnest gap must hold fluid particles: between the blade tip and the baffles.
@@ -194,6 +203,10 @@ Scene from_toml(TomlScene& t) {
   t.read("quasi_static", "fill", s.qs_fill);
   t.read("quasi_static", "fill_min_spacing", s.qs_fill_min_spacing);
   t.read("quasi_static", "pressure_keep", s.qs_pressure_keep);
+  t.read("quasi_static", "increment_wall", s.qs_increment_wall);
+  t.read("quasi_static", "stabilisation", s.qs_stabilisation);
+  t.read("quasi_static", "stabilisation_rows", s.qs_stabilisation_rows);
+  t.read("quasi_static", "stabilisation_form", s.qs_stabilisation_form);
   t.read("output", "vtu_per_revolution", s.vtu_per_revolution);
   t.finish();
   try {

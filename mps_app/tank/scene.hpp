@@ -99,6 +99,17 @@ struct Scene {
   // incremental step keeps theta p^n; 1 is the step as before. theta < 1 scales the slow
   // pressure modes' growth by about theta (the 2D box probe, docs/tank.md).
   double qs_pressure_keep = 1.0;
+  // Session 11 (FlowParams::consistent_increment): "neumann" (the default, the step as before)
+  // gives the increment plain dp/dn = 0 mirrors; "consistent" gives them (1 - theta) of p^n's
+  // wall closure, so theta < 1 leaves no Neumann layer at the walls (docs/tank.md, session 11).
+  std::string qs_increment_wall = "neumann";
+  // Session 11 (FlowParams::pressure_stabilisation, epsilon in l0^2 / mu): the PPE's source
+  // takes div u* - epsilon l0^2/mu (L p^n), a stabilisation whose fixed point does not depend
+  // on the pseudo time step or theta; 0 (the default): none. stabilisation_rows = "interior"
+  // leaves it out of the rows that see a wall mirror.
+  double qs_stabilisation = 0.0;
+  std::string qs_stabilisation_rows = "all";
+  std::string qs_stabilisation_form = "laplacian";  // "difference": epsilon (L - D G) p^n
   // [output]
   int vtu_per_revolution = 4;  // VTU frames per revolution, 0 = none
 
