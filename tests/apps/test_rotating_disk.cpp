@@ -154,4 +154,42 @@ TEST(VerifyRotatingDisk, BadParametersAreRefused) {
   p.broadside = true;
   p.moving = true;
   EXPECT_THROW(pv::run_rotating_disk(p), pamg::Error);
+  // Session 11: the kept pressure fraction and the stabilisations are the incremental step's.
+  p = {};
+  p.pressure_keep = 0.9;
+  EXPECT_THROW(pv::run_rotating_disk(p), pamg::Error);
+  p.incremental = true;
+  p.pressure_keep = 1.5;
+  EXPECT_THROW(pv::run_rotating_disk(p), pamg::Error);
+  p = {};
+  p.stabilisation = 0.1;
+  EXPECT_THROW(pv::run_rotating_disk(p), pamg::Error);
+  p.incremental = true;
+  p.stabilisation = -0.1;
+  EXPECT_THROW(pv::run_rotating_disk(p), pamg::Error);
+}
+
+// Session 11 (docs/tank.md): with the tank's step (dt = 1.6 l0^2/nu) the kept fraction theta < 1
+// converges on the broadside disk but carries less of the torque through the sphere than theta = 1
+// (a/l0 = 3: 0.73 at theta 0.9, 0.55 at 0.5, against 1.00), the deficit growing with 1 - theta.
+// Here a/l0 = 2.5 and 15 steps from the exact field (30 steps: 0.65 and 0.50 of the route on the
+// exact field).
+TEST(VerifyRotatingDisk, BroadsideKeptPressureFractionLosesTorqueAtTheWall) {
+  pv::RotatingDiskParams p;
+  p.broadside = true;
+  p.resolution = 2.5;
+  p.incremental = true;
+  p.dt_l0 = 1.6;
+  p.steps = 15;
+  double shell[2];
+  for (int k = 0; k < 2; ++k) {
+    p.pressure_keep = k == 0 ? 0.9 : 0.5;
+    const auto r = pv::run_rotating_disk(p);
+    shell[k] = r.torque_shells[1] / r.torque_shells_exact[1];
+    std::printf("broadside a/l0 2.5, theta %.1f: through R = 2a / the same on the exact field %.3f, growth %.3f, "
+                "last change %.2e\n", p.pressure_keep, shell[k], r.growth, r.max_change);
+    EXPECT_LT(r.growth, 0.95);
+  }
+  EXPECT_LT(shell[0], 0.9);
+  EXPECT_LT(shell[1], shell[0] - 0.1);
 }

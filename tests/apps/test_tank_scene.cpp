@@ -39,6 +39,10 @@ TEST(TankScene, CommittedFileIsTheDefaults) {
   EXPECT_DOUBLE_EQ(s.qs_dt, d.qs_dt);
   EXPECT_EQ(s.qs_max_steps, d.qs_max_steps);
   EXPECT_DOUBLE_EQ(s.qs_pressure_keep, d.qs_pressure_keep);
+  EXPECT_EQ(s.qs_increment_wall, d.qs_increment_wall);
+  EXPECT_DOUBLE_EQ(s.qs_stabilisation, d.qs_stabilisation);
+  EXPECT_EQ(s.qs_stabilisation_rows, d.qs_stabilisation_rows);
+  EXPECT_EQ(s.qs_stabilisation_form, d.qs_stabilisation_form);
   EXPECT_EQ(s.qs_min_steps, d.qs_min_steps);
   EXPECT_DOUBLE_EQ(s.qs_tolerance, d.qs_tolerance);
 }
@@ -123,6 +127,21 @@ TEST(TankScene, QuasiStaticKeysAreReadAndRefusedWithTheirKey) {
   EXPECT_NE(refusal("[quasi_static]\nfill_min_spacing = 1.0\n").find("quasi_static.fill_min_spacing"), std::string::npos);
   EXPECT_DOUBLE_EQ(tank::Scene{}.qs_pressure_keep, 1.0);
   EXPECT_DOUBLE_EQ(tank::parse_scene("[quasi_static]\npressure_keep = 0.5\n", "t.toml").qs_pressure_keep, 0.5);
+  // Session 11: the increment's wall closure.
+  EXPECT_EQ(tank::Scene{}.qs_increment_wall, "neumann");
+  EXPECT_EQ(tank::parse_scene("[quasi_static]\nincrement_wall = \"consistent\"\n", "t.toml").qs_increment_wall,
+            "consistent");
+  EXPECT_NE(refusal("[quasi_static]\nincrement_wall = \"dirichlet\"\n").find("quasi_static.increment_wall"),
+            std::string::npos);
+  EXPECT_DOUBLE_EQ(tank::Scene{}.qs_stabilisation, 0.0);
+  EXPECT_DOUBLE_EQ(tank::parse_scene("[quasi_static]\nstabilisation = 0.2\n", "t.toml").qs_stabilisation, 0.2);
+  EXPECT_NE(refusal("[quasi_static]\nstabilisation = -0.1\n").find("quasi_static.stabilisation"), std::string::npos);
+  EXPECT_EQ(tank::parse_scene("[quasi_static]\nstabilisation_rows = \"interior\"\n", "t.toml").qs_stabilisation_rows,
+            "interior");
+  EXPECT_NE(refusal("[quasi_static]\nstabilisation_rows = \"walls\"\n").find("quasi_static.stabilisation_rows"),
+            std::string::npos);
+  EXPECT_NE(refusal("[quasi_static]\nstabilisation_form = \"grad\"\n").find("quasi_static.stabilisation_form"),
+            std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\npressure_keep = 1.5\n").find("quasi_static.pressure_keep"), std::string::npos);
 }
 
