@@ -20,6 +20,7 @@
 #include "pamg/particles/output.hpp"
 #include "tank/balance.hpp"
 #include "tank/control_torque.hpp"
+#include "tank/stop_rule.hpp"
 
 namespace pamg::mps::tank {
 
@@ -45,6 +46,8 @@ struct AngleResult {
   std::vector<ControlTorque> control;
   double seconds = 0.0;
   double residual = 0.0;  // weighted |step(s) - s| of the last step over the first step's
+  double torque_change = 0.0;  // the drive torque's change over the last 10 steps (a fraction)
+  std::string stop_reason;     // tank/stop_rule.hpp
   long restarts = 0, dropped = 0;  // Anderson's (flow/anderson.hpp)
 };
 
@@ -181,16 +184,16 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
       a.control.clear();
       for (double R : control_radii(s)) a.control.push_back(control_torque(s, st, R));
       drive.push_back(0.5 * (a.control[0].drive + a.control[1].drive));
-      // Steady: the control cylinders' torque moved less than the tolerance over the last 10
-      // steps (the wall fits on the plates are not the monitor: under this scheme their pressure
-      // drifts, docs/tank.md).
+      // Steady (tank/stop_rule.hpp): the control cylinders' torque moved less than the tolerance
+      // over the last 10 steps and the residual is small (the wall fits on the plates are not the
+      // monitor: under this scheme their pressure drifts, docs/tank.md).
       const double change = n > 10 ? std::abs(drive.back() - drive[drive.size() - 11]) / std::abs(drive.back())
                                    : std::numeric_limits<double>::infinity();
-      // Accelerated: the fixed point's residual is the rule (the torque of an Anderson iterate can
-      // stand still for 10 steps while the state still moves).
-      const bool converged = n >= s.qs_min_steps && (accelerate ? residual < s.qs_residual_tolerance : change < s.qs_tolerance);
-      const bool last = converged || n == s.qs_max_steps;
+      const StopDecision stop = quasi_static_stop(s, n, change, residual);
+      const bool converged = stop.converged, last = stop.last;
       a.residual = residual;
+      a.torque_change = change;
+      a.stop_reason = stop.reason;
       // The wall fits (half a step's time at 8.5e3) only every 10 steps and at the last: they are
       // reported, not the monitor; the CSV repeats the last value between.
       if (n == 1 || n % 10 == 0 || last) {
@@ -246,10 +249,10 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
     if (o.progress)
       std::fprintf(stderr, "tank quasi-static: angle %.2f deg %s after %d steps (%.1f s): drive torque %.5g N m "
                    "(pressure %.3g), Np %.4g; tank %.5g N m (%.3f of it); through r = %.3g m: %.5g N m, r = %.3g m: "
-                   "%.5g N m\n", a.angle * 180 / std::numbers::pi, a.steady ? "steady" : "NOT steady", a.steps,
+                   "%.5g N m; %s\n", a.angle * 180 / std::numbers::pi, a.steady ? "steady" : "NOT steady", a.steps,
                    a.seconds, a.impeller.drive, a.impeller.drive_pressure, a.impeller.power_number, a.tank.total,
                    a.tank.total / a.impeller.drive, a.control[0].radius, a.control[0].drive, a.control[1].radius,
-                   a.control[1].drive);
+                   a.control[1].drive, a.stop_reason.c_str());
     results.push_back(std::move(a));
   }
   // Means over the angles.
@@ -269,10 +272,20 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
                          {"control_torque", {a.control[0].drive, a.control[1].drive}},
                          {"control_through", {a.control[0].through, a.control[1].through}},
                          {"control_walls", {a.control[0].walls, a.control[1].walls}},
-                         {"residual", a.residual}, {"anderson_restarts", a.restarts},
+                         {"residual", a.residual},
+                         {"torque_change", std::isfinite(a.torque_change) ? nlohmann::json(a.torque_change) : nlohmann::json()},
+                         {"stop_reason", a.stop_reason}, {"anderson_restarts", a.restarts},
                          {"anderson_dropped", a.dropped}, {"seconds", a.seconds}});
   }
   const double control = 0.5 * (c0 + c1);
+  // The run's: the first angle that did not converge, else the last angle's.
+  std::string stop_reason = results.back().stop_reason;
+  for (auto it = results.rbegin(); it != results.rend(); ++it)
+    if (!it->steady) {
+      char at[64];
+      std::snprintf(at, sizeof at, "angle %.2f deg: ", it->angle * 180 / std::numbers::pi);
+      stop_reason = at + it->stop_reason;
+    }
   const double np_of = power_number(power(s.speed, 1.0), s.density, s.speed, s.swept_diameter());  // Np per N m
   const double steps = static_cast<double>(std::max(1L, total_steps)), share = step_seconds > 0 ? step_seconds : 1.0;
   nlohmann::ordered_json j = {
@@ -299,6 +312,10 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
       {"mode", "quasi_static"},
       {"acceleration", s.qs_acceleration},
       {"pressure_keep", s.qs_pressure_keep},
+      {"tolerance", s.qs_tolerance},
+      {"residual_tolerance", s.qs_residual_tolerance},
+      // Why each angle stopped (tank/stop_rule.hpp); the per-angle reasons are under "angles".
+      {"stop_reason", stop_reason},
       {"np_re_route", "control cylinders (mean of np_re_control)"},
       {"np_re_wall", drive * np_of * s.reynolds},
       {"torque_wall", drive},

@@ -9,8 +9,9 @@
 // that angle. At each angle the liquid fills the tank round the frozen impeller, the particles
 // stay put (an Eulerian cloud: flow/frozen.hpp), the impeller's mirrors carry omega x r, and the
 // incremental projection is marched in pseudo-time (dt = quasi_static.dt l0^2/nu) until the
-// control cylinders' torque changed less than quasi_static.tolerance over the last 10 steps
-// (or quasi_static.max_steps). The plain projection is not used here: its fixed point has a
+// control cylinders' torque changed less than quasi_static.tolerance over the last 10 steps and
+// the step's residual is below quasi_static.residual_tolerance (tank/stop_rule.hpp), or
+// quasi_static.max_steps; summary.json's stop_reason says which. The plain projection is not used here: its fixed point has a
 // sqrt(nu dt) pressure layer at the walls that takes half a broadside plate's torque
 // (docs/tank.md, session 7).
 //

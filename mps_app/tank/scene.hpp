@@ -75,6 +75,7 @@ struct Scene {
   int qs_max_steps = 200;      // pseudo-time steps at most per angle
   int qs_min_steps = 40;       // and at least
   double qs_tolerance = 2e-3;  // steady: the drive torque changed less than this fraction over the last 10 steps
+                               // and the residual is below qs_residual_tolerance (tank/stop_rule.hpp)
   // The fill's lattice offset in x and y, in l0 (tank/geometry.hpp fill_liquid): 0 puts the four
   // baffles' mid-planes on lattice planes; 0.5 (the moving run's) left a 1.33 l0 void beside
   // every baffle at 3e4, where a mode grew 15 % a step (docs/tank.md, session 9).
@@ -82,7 +83,8 @@ struct Scene {
   // The accelerated fixed point (session 10; flow/anderson.hpp): "anderson" solves the frozen
   // march's fixed point by Anderson acceleration of depth anderson_depth and stops when the
   // step's weighted change |step(s) - s| fell below residual_tolerance of the first step's;
-  // "none" (the default) is the plain march with the torque rule above. The fixed point is
+  // "none" (the default) is the plain march, which needs the torque rule above and the same
+  // residual bound (session 11: the torque alone fired with the residual 7e-2). The fixed point is
   // ill-conditioned (near-null pressure modes by the walls; docs/tank.md, session 10), so the
   // accelerated march does not give a better Np Re.
   std::string qs_acceleration = "none";

@@ -12,6 +12,7 @@ set_tests_properties([=[TankResume.KilledWithSigkillAndResumedMatchesTheUninterr
 set_tests_properties([=[VerifyRotatingDisk.BroadsidePressureNeedsTheIncrementalCorrection]=] PROPERTIES COST 13)
 set_tests_properties([=[Cylinder.CoarseDragWithinTenPercentAndQuiet]=] PROPERTIES COST 13)
 set_tests_properties([=[TankQuasiStatic.TinyRunWritesTheRunsColumnsAndKeys]=] PROPERTIES COST 13)
+set_tests_properties([=[TankQuasiStatic.TinyRunWithAFlatTorqueButLargeResidualDoesNotStop]=] PROPERTIES COST 13)
 set_tests_properties([=[DamBreak.SolverChangesPpeTimeNotPhysics]=] PROPERTIES COST 12)
 set_tests_properties([=[DamBreakReuse.TenStepsStayWithinTheBoundOfAFullSetup]=] PROPERTIES COST 12)
 set_tests_properties([=[TankTorque.CircularCouetteViscousTorqueIsAnalyticAndConverges]=] PROPERTIES COST 12)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
@@ -15,6 +16,7 @@
 #include "pamg/error.hpp"
 #include "tank/control_torque.hpp"
 #include "tank/quasi_static.hpp"
+#include "tank/stop_rule.hpp"
 
 namespace tank = pamg::mps::tank;
 
@@ -63,13 +65,19 @@ TEST(TankQuasiStatic, FrozenStepPutsTheParticlesBack) {
   EXPECT_THROW(pamg::mps::flow::frozen_step<3>(solver, std::vector<Eigen::Vector3d>(3)), pamg::Error);
 }
 
-TEST(TankQuasiStatic, TinyRunWritesTheRunsColumnsAndKeys) {
+// A tiny frozen-rotor scene: particles, angles and the steps allowed per angle.
+tank::Scene tiny_quasi_static(long particles, int angles, int min_steps, int max_steps) {
   tank::Scene s;
-  s.particles = 3000;
+  s.particles = particles;
   s.mode = "quasi_static";
-  s.qs_angles = 2;
-  s.qs_max_steps = 3;
-  s.qs_min_steps = 1;
+  s.qs_angles = angles;
+  s.qs_min_steps = min_steps;
+  s.qs_max_steps = max_steps;
+  return s;
+}
+
+TEST(TankQuasiStatic, TinyRunWritesTheRunsColumnsAndKeys) {
+  const tank::Scene s = tiny_quasi_static(3000, 2, 1, 3);
   const auto dir = test_temp_dir("pamg_tank_quasi_static_test");
   std::filesystem::remove_all(dir);
   tank::run(s, {dir.string(), false, false});
@@ -127,4 +135,55 @@ TEST(TankQuasiStatic, FillLeavesNoVoidBesideTheBaffles) {
   };
   EXPECT_LT(nearest_row(s.qs_lattice_offset), 0.9);
   EXPECT_GT(nearest_row(0.5), 1.2);  // the void the mode grew in
+}
+
+// The stop rule (tank/stop_rule.hpp): a flat torque is not enough, the residual must be small too
+// (at theta = 0.97 the torque test alone fired with the residual 7e-2: docs/tank.md, session 10).
+TEST(TankQuasiStatic, StopRuleNeedsTheResidualAsWellAsAFlatTorque) {
+  tank::Scene s;
+  s.qs_min_steps = 20;
+  s.qs_max_steps = 50;
+  s.qs_tolerance = 2e-3;
+  s.qs_residual_tolerance = 1e-4;
+  EXPECT_FALSE(tank::quasi_static_stop(s, 30, 0.0, 7e-2).converged);  // flat torque, large residual
+  EXPECT_FALSE(tank::quasi_static_stop(s, 30, 0.0, 7e-2).last);
+  EXPECT_FALSE(tank::quasi_static_stop(s, 30, 1e-2, 1e-6).converged);  // small residual, torque moving
+  EXPECT_FALSE(tank::quasi_static_stop(s, 30, std::numeric_limits<double>::infinity(), 1e-6).converged);
+  EXPECT_FALSE(tank::quasi_static_stop(s, 19, 0.0, 1e-6).converged);  // before min_steps
+  const auto ok = tank::quasi_static_stop(s, 30, 1e-3, 1e-5);
+  EXPECT_TRUE(ok.converged);
+  EXPECT_TRUE(ok.last);
+  EXPECT_NE(ok.reason.find("converged"), std::string::npos) << ok.reason;
+  const auto end = tank::quasi_static_stop(s, 50, 0.0, 7e-2);
+  EXPECT_FALSE(end.converged);
+  EXPECT_TRUE(end.last);
+  EXPECT_NE(end.reason.find("max_steps"), std::string::npos) << end.reason;
+  EXPECT_NE(end.reason.find("residual 0.07"), std::string::npos) << end.reason;
+  // Anderson's rule is the residual alone, as before.
+  s.qs_acceleration = "anderson";
+  EXPECT_TRUE(tank::quasi_static_stop(s, 30, 1.0, 1e-5).converged);
+  EXPECT_FALSE(tank::quasi_static_stop(s, 30, 0.0, 7e-2).converged);
+}
+
+// The same through a tiny run: with the torque test made loose (tolerance 0.99, met from step 11
+// on, where the old torque-only rule stopped) and the residual bound tight, the march runs to
+// max_steps and summary.json says it did not converge and why.
+TEST(TankQuasiStatic, TinyRunWithAFlatTorqueButLargeResidualDoesNotStop) {
+  tank::Scene s = tiny_quasi_static(1000, 1, 11, 13);
+  s.qs_tolerance = 0.99;
+  s.qs_residual_tolerance = 1e-12;
+  const auto dir = test_temp_dir("pamg_tank_quasi_static_stop_test");
+  std::filesystem::remove_all(dir);
+  tank::run(s, {dir.string(), false, false});
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(j["steps"], 13);
+  EXPECT_FALSE(j["steady"].get<bool>());
+  const auto& angle = j["angles"][0];
+  EXPECT_LT(angle["torque_change"].get<double>(), 0.99);  // the torque test held
+  EXPECT_GT(angle["residual"].get<double>(), 1e-12);
+  const std::string why = j["stop_reason"];
+  EXPECT_NE(why.find("max_steps"), std::string::npos) << why;
+  EXPECT_NE(why.find("residual"), std::string::npos) << why;
+  EXPECT_EQ(j["residual_tolerance"].get<double>(), 1e-12);
 }
