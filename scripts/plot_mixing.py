@@ -48,6 +48,10 @@ FINAL = "_s10_"
 # Session 11 re-ran MC alone with more walkers at some Pe (mixing_study_s11_mc_*.csv, given after
 # the s10 CSVs, so their MC rows replace s10's as the reference); drawn on the s10 MC line.
 MORE_MC = "_s11_mc_"
+# Session 15: MC at Pe 1e6 converged in its time step (Courant 1/16, 800 000 walkers;
+# mixing_study_s15_mc_*bins.csv, given last): the reference at 1e6 on 100 and on 1600 bins
+# (at Courant 0.25 MC read M 7.8 % too high there; docs/history/mixing-log.md, "Session 15").
+FINE_STEP_MC = "_s15_mc_"
 
 
 def walkers(r):
@@ -58,10 +62,12 @@ def walkers(r):
 def label(r):
     if r["bins"] != "100":
         return f"{r['method']}, {r['bins']} outlet bins (s13-s15; the others: 100)"
+    if r["method"] == "mc" and FINE_STEP_MC in os.path.basename(r["run"]):
+        return f"mc, grid {r['grid_resolution']}: 200 000 walkers (s10), more at some Pe (s11), 1e6: s15"
     if r["method"] == "hybrid" and FINAL in os.path.basename(r["run"]):
         return "hybrid, lane start (s10): w/16 at 1e2-1e3, lanes w/48, w/160, w/768 at 1e4-1e6"
     if r["method"] == "mc" and (FINAL in os.path.basename(r["run"]) or MORE_MC in os.path.basename(r["run"])):
-        return f"mc, grid {r['grid_resolution']}: 200 000 walkers (s10), more at some Pe (s11)"
+        return f"mc, grid {r['grid_resolution']}: 200 000 walkers (s10), more at some Pe (s11), 1e6: s15"
     if r["method"] == "hybrid" and r["fine"]:
         return f"hybrid graded, w/{r['fine']} to w/{r['particles_per_width']} (grid {r['grid_resolution']})"
     if r["method"] == "hybrid":
@@ -82,6 +88,8 @@ def short(r):
         return f"hybrid{s10} w/{r['fine']} lanes"
     if r["method"] == "hybrid":
         return f"hybrid{s10} w/{r['particles_per_width']}"
+    if r["method"] == "mc" and FINE_STEP_MC in os.path.basename(r["run"]):
+        return f"mc s15 {r['bins']} bins, Courant 1/16, {walkers(r)} walkers"
     if r["method"] == "mc" and r["bins"] != "100":
         return f"mc{s10}, {walkers(r)} walkers"
     if r["method"] == "mc" and MORE_MC in os.path.basename(r["run"]):
@@ -155,15 +163,20 @@ def main():
                     dev = max(r["mixing_index_error"] / mr, 1e-4)  # the reference: its standard error
                 ax.plot(r["secs"], max(dev, 1e-4), "s" if r["fine"] else "o",
                         color=style.get(r["method"], "gray"))
+                # s15's MC on both partitions sits at one point: its 100-bin name goes below it
+                below = FINE_STEP_MC in os.path.basename(r["run"]) and r["bins"] == "100"
                 ax.annotate(short(r) + (" (wall s)" if r["clock"] == "wall" else ""),
-                            (r["secs"], max(dev, 1e-4)), fontsize=6)
+                            (r["secs"], max(dev, 1e-4)), fontsize=6,
+                            xytext=(0, -8 if below else 0), textcoords="offset points")
         ax.axhline(0.05, color="gray", ls=":", lw=1)
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("CPU seconds, 1 thread (s13: 2 threads, both counted; wall before session 7)")
+        ax.set_xlabel("CPU seconds, 1 thread (s13, s15: 2 threads, both counted; wall before session 7)")
         ax.set_ylabel("|M - M_mc| / M_mc  (mc: its standard error)")
-        ax.set_title(f"Pe = {pe:g}, M_mc = {mref:.4f} ± {eref:.4f} (100 bins)\n"
-                     "(s13 rows against MC on 1600 bins)", fontsize=9)
+        m16, e16, _ = ref.get((pe, "1600"), (float("nan"), float("nan"), 0))
+        ax.set_title(f"Pe = {pe:g}: M_mc = {mref:.4f} ± {eref:.4f} on 100 bins, {m16:.5f} ± {e16:.5f} on 1600\n"
+                     "(each row against MC on its own partition" + ("; MC at Courant 1/16, s15)" if pe == 1e6 else ")"),
+                     fontsize=9)
         ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "mixing_cost.png"), dpi=130)
