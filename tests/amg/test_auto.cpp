@@ -22,6 +22,21 @@ double true_residual(const pamg::CsrMatrix& a, const std::vector<double>& b,
   return pamg::norm2(r) / pamg::norm2(b);
 }
 
+// The nonzeros per level of the hierarchy that a method and an aggregation kind build: two
+// hierarchies with the same list came from the same aggregates.
+std::vector<long long> level_nonzeros(const pamg::CsrMatrix& a, pamg::KrylovMethod method,
+                                      pamg::AggregationKind kind, bool exact = false) {
+  pamg::Params p;
+  p.krylov.method = method;
+  p.hierarchy.aggregation.kind = kind;
+  p.hierarchy.aggregation.exact_quality = exact;
+  p.hierarchy.coarse_size = 100;
+  pamg::Solver s(a.view(), p);
+  std::vector<long long> nnz;
+  for (const auto& l : s.hierarchy_info().levels) nnz.push_back(l.nnz);
+  return nnz;
+}
+
 }  // namespace
 
 TEST(Auto, SmallMatricesGoUnpreconditionedLargeOnesToPaAmg) {
@@ -82,18 +97,8 @@ TEST(Auto, NamesParse) {
 // (the next test), plain pairing under any other method. Seen in the hierarchy: the same levels
 // as the kind asked for explicitly, different from the other.
 TEST(Auto, AggregationIsQualityForSymmetricMatricesUnderTheAutomaticMethod) {
-  auto levels = [](const pamg::CsrMatrix& a, pamg::KrylovMethod m, pamg::AggregationKind k,
-                   bool exact = false) {
-    pamg::Params p;
-    p.krylov.method = m;
-    p.hierarchy.aggregation.kind = k;
-    p.hierarchy.aggregation.exact_quality = exact;
-    p.hierarchy.coarse_size = 100;
-    pamg::Solver s(a.view(), p);
-    std::vector<long long> nnz;
-    for (const auto& l : s.hierarchy_info().levels) nnz.push_back(l.nnz);
-    return nnz;
-  };
+  const auto levels = [](const pamg::CsrMatrix& a, pamg::KrylovMethod m, pamg::AggregationKind k,
+                         bool exact = false) { return level_nonzeros(a, m, k, exact); };
   using K = pamg::AggregationKind;
   using M = pamg::KrylovMethod;
   EXPECT_EQ(pamg::AggregationParams{}.kind, K::automatic);
@@ -150,7 +155,7 @@ TEST(Auto, ExactQualityOnlyForNarrowNonSymmetricRows) {
       if (nv.col[k] == i) diag = nv.val[k];
     }
     const pamg::index_t x = i % m, y = i / m;
-    for (const auto [dx, dy] : {std::pair{2, 0}, {-2, 0}, {0, 2}, {0, -2}, {1, 1}, {-1, -1},
+    for (const auto& [dx, dy] : {std::pair{2, 0}, {-2, 0}, {0, 2}, {0, -2}, {1, 1}, {-1, -1},
                                 {1, -1}, {-1, 1}}) {
       if (x + dx < 0 || x + dx >= m || y + dy < 0 || y + dy >= m) continue;
       const double w = 0.01 * diag;  // weak beside the 5-point couplings (about diag / 4)
@@ -162,18 +167,8 @@ TEST(Auto, ExactQualityOnlyForNarrowNonSymmetricRows) {
   ASSERT_GT(static_cast<double>(wide.view().nnz()), pamg::kAutoExactQualityRowNonzeros * n);
   ASSERT_LE(static_cast<double>(narrow.view().nnz()), pamg::kAutoExactQualityRowNonzeros * n);
   ASSERT_FALSE(pamg::is_symmetric(wide.view()));
-  auto levels = [](const pamg::CsrMatrix& a, pamg::AggregationKind k, bool exact,
-                   pamg::KrylovMethod method) {
-    pamg::Params p;
-    p.krylov.method = method;
-    p.hierarchy.aggregation.kind = k;
-    p.hierarchy.aggregation.exact_quality = exact;
-    p.hierarchy.coarse_size = 100;
-    pamg::Solver s(a.view(), p);
-    std::vector<long long> nnz;
-    for (const auto& l : s.hierarchy_info().levels) nnz.push_back(l.nnz);
-    return nnz;
-  };
+  const auto levels = [](const pamg::CsrMatrix& a, pamg::AggregationKind k, bool exact,
+                         pamg::KrylovMethod method) { return level_nonzeros(a, method, k, exact); };
   using K = pamg::AggregationKind;
   using M = pamg::KrylovMethod;
   for (const pamg::CsrMatrix* a : {&narrow, &wide}) {
