@@ -174,8 +174,9 @@ void Hierarchy::finish_level(Level& l) {
   }
   if (!fits) l.val32.clear();
   if (l.passes.empty()) return;
-  Aggregates agg = l.passes[0];
-  for (std::size_t p = 1; p < l.passes.size(); ++p) agg = compose(agg, l.passes[p]);
+  // Composed from the first two passes directly (no copy of the first: 4 MB at 10^6 rows).
+  Aggregates agg = l.passes.size() == 1 ? l.passes[0] : compose(l.passes[0], l.passes[1]);
+  for (std::size_t p = 2; p < l.passes.size(); ++p) agg = compose(agg, l.passes[p]);
   l.to_coarse = std::move(agg);
   const index_t nc = l.to_coarse.count;
   l.members_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);

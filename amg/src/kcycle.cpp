@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "hierarchy_detail.hpp"
 #include "line_sweep.hpp"
 #include "pamg/cycle_kernels.hpp"
 #include "pamg/error.hpp"
@@ -31,6 +32,7 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
   inner_iterations_.assign(levels, false);
   first_ranges_.resize(levels);
   first_range_entries_.assign(levels, 0);
+  detail::PhaseTimer timer(build_profile_);
   if (levels > 1 && h.has_coarse_solver() && h.symmetric()) {
     const CsrMatrix& c = h.level(levels - 1).a;
     bool zero_sums = true;
@@ -45,6 +47,7 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
     constant_kernel_ = zero_sums;
     if (constant_kernel_) coarse_rhs_.resize(c.rows);
   }
+  timer.done("cycle_kernel", levels - 1);
   for (int k = 0; k < levels; ++k) {
     Work& w = work_[k];
     // A colouring the remap kept (KCycleParts: it checked that it still separates the blocks).
@@ -53,8 +56,11 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
                       parts.blocks[k].block_rows == br && !parts.blocks[k].has_lines() &&
                       static_cast<index_t>(parts.blocks[k].blocks.size()) == (rows + br - 1) / br;
     blocks_.push_back(kept ? std::move(parts.blocks[k]) : color_blocks(h.level(k).a.view(), br));
-    if (p.line_smoother.value_or(false))
+    timer.done("cycle_colour", k);
+    if (p.line_smoother.value_or(false)) {
       find_lines(h.level(k).a.view(), blocks_.back(), 0.5, !h.level(k).val32.empty());
+      timer.done("cycle_lines", k);
+    }
     if (k + 1 < levels) {
       const std::size_t nc = h.level(k + 1).a.rows;
       for (auto* v : {&w.rc, &w.ec, &w.v, &w.w, &w.d, &w.q}) *v = detail::HugeBuffer<double>(nc);
@@ -87,6 +93,7 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
         upper_[k] =
             detail::line_restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members);
       }
+      timer.done("cycle_upper", k);
     }
   }
   // The first sweep's ranges where the restricted upper part did not bring them (lines have
@@ -99,9 +106,13 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
     offset_t entries = 0;
     for (std::size_t i = 0; i < first_ranges_[k].size(); i += 2) entries += fr[i + 1] - fr[i];
     first_range_entries_[k] = entries;
+    timer.done("cycle_ranges", k);
   }
   fixed_.assign(levels, {});
-  if (p.fixed_coefficients) train();
+  if (p.fixed_coefficients) {
+    train();
+    timer.done("cycle_train", -1);
+  }
 }
 
 KCycle::~KCycle() = default;

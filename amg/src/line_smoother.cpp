@@ -24,8 +24,33 @@ namespace {
 constexpr double kStrong = 0.25;
 constexpr double kDominant = 0.75;
 
+// Whether row i may have a strong pair: the strong entries (m1, and m2 <= m1) must carry
+// kDominant of the off-diagonal sum, so 2 m1 >= kDominant * total is necessary. Without the
+// branches of strong_pair's ranking (unpredictable on MPS rows, whose values are jittered: 4.4 ns
+// an entry, 5 fine SpMV-equivalents on the seed's level 0, where no row has a pair), and with
+// four partial sums; the margin covers their rounding against strong_pair's one sum, so a row
+// refused here is one strong_pair refuses.
+bool may_have_strong_pair(const CsrView& a, index_t i) {
+  const offset_t b = a.row_ptr[i], e = a.row_ptr[i + 1];
+  double t[4] = {0, 0, 0, 0}, m[4] = {0, 0, 0, 0};
+  auto add = [&](int lane, offset_t k) {
+    const bool off = a.col[k] != i;
+    const double v = a.val[k];
+    t[lane] += off ? std::abs(v) : 0.0;
+    m[lane] = std::max(m[lane], off ? -v : 0.0);
+  };
+  offset_t k = b;
+  for (; k + 4 <= e; k += 4)
+    for (int lane = 0; lane < 4; ++lane) add(lane, k + lane);
+  for (int lane = 0; k < e; ++k, ++lane) add(lane, k);
+  const double total = (t[0] + t[1]) + (t[2] + t[3]);
+  const double m1 = std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+  return 2.0 * m1 >= kDominant * total * (1.0 - 1e-10);
+}
+
 void strong_pair(const CsrView& a, index_t i, index_t& s1, index_t& s2) {
   s1 = s2 = -1;
+  if (!may_have_strong_pair(a, i)) return;
   double m1 = 0, m2 = 0, m3 = 0, total = 0;
   for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) {
     const index_t j = a.col[k];
@@ -76,19 +101,40 @@ bool find_lines(const CsrView& a, SmootherBlocks& sb, double min_fraction, bool 
   const index_t n = a.rows, br = sb.block_rows;
   if (br < 1) throw Error("find_lines: the blocks are not built");
   sb.lines = SmootherLines{};
-  std::vector<index_t> s1(n), s2(n);
-#pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
-  for (index_t i = 0; i < n; ++i) strong_pair(a, i, s1[i], s2[i]);
+  if (n == 0) return false;
+  // A row lies in a line of two rows or more only if it has a link (below), and only if it has
+  // a strong coupling: where too few rows have either, the lines cannot reach min_fraction and
+  // the search stops before building them (on the seed's MPS matrix, whose rows have none, the
+  // full search cost 7 fine SpMV-equivalents on level 0 and touched ~60 MB for lines it then
+  // dropped). The answer is the full search's: units are only cut below, never joined.
+  const auto too_few = [&](index_t rows) {
+    return static_cast<double>(rows) < min_fraction * static_cast<double>(n);
+  };
+  // Written before they are read: not initialised.
+  detail::HugeBuffer<index_t> s1(static_cast<std::size_t>(n)), s2(static_cast<std::size_t>(n));
+  index_t strong_rows = 0;
+#pragma omp parallel for schedule(static) reduction(+ : strong_rows) if (n > detail::kParallelRows)
+  for (index_t i = 0; i < n; ++i) {
+    strong_pair(a, i, s1[i], s2[i]);
+    strong_rows += s1[i] >= 0 ? 1 : 0;
+  }
+  if (too_few(strong_rows)) return false;
   // Links: mutual strong couplings within one block (a line never crosses a block, so that
-  // the blocks of one colour stay independent). At most two per row.
-  std::vector<index_t> l1(n, -1), l2(n, -1);
+  // the blocks of one colour stay independent). At most two per row. A link is mutual, so
+  // every row of a unit of two rows or more has one.
+  detail::HugeBuffer<index_t> l1(static_cast<std::size_t>(n)), l2(static_cast<std::size_t>(n));
   auto mutual = [&](index_t i, index_t j) {
     return j >= 0 && i / br == j / br && (s1[j] == i || s2[j] == i);
   };
+  index_t linked_rows = 0;
+#pragma omp parallel for schedule(static) reduction(+ : linked_rows) if (n > detail::kParallelRows)
   for (index_t i = 0; i < n; ++i) {
+    l1[i] = l2[i] = -1;
     if (mutual(i, s1[i])) l1[i] = s1[i];
     if (mutual(i, s2[i])) (l1[i] < 0 ? l1[i] : l2[i]) = s2[i];
+    linked_rows += l1[i] >= 0 ? 1 : 0;
   }
+  if (too_few(linked_rows)) return false;
   SmootherLines& sl = sb.lines;
   sl.order.reserve(n);
   sl.unit_ptr.push_back(0);
@@ -162,7 +208,7 @@ bool find_lines(const CsrView& a, SmootherBlocks& sb, double min_fraction, bool 
   sl.block_unit = std::move(cut_block);
   for (std::size_t u = 0; u + 1 < sl.unit_ptr.size(); ++u)
     if (sl.unit_ptr[u + 1] - sl.unit_ptr[u] >= 2) in_lines += sl.unit_ptr[u + 1] - sl.unit_ptr[u];
-  if (n == 0 || static_cast<double>(in_lines) < min_fraction * static_cast<double>(n)) {
+  if (too_few(in_lines)) {
     sb.lines = SmootherLines{};
     return false;
   }

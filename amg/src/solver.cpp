@@ -223,19 +223,17 @@ struct Solver::Impl {
         hierarchy = owned
                         ? std::make_unique<Hierarchy>(std::move(*owned), hp, validated, tested)
                         : std::make_unique<Hierarchy>(m, hp, validated, tested);
-        const auto built = std::chrono::steady_clock::now();
-        const long long faults_built = detail::page_faults();
-        const double cpu_built = detail::process_cpu_seconds();
-        precond = std::make_unique<KCycle>(*hierarchy, resolve_cycle(*hierarchy));
+        auto cycle = std::make_unique<KCycle>(*hierarchy, resolve_cycle(*hierarchy));
+        const std::vector<SetupPhase> cycle_profile = cycle->build_profile();
+        precond = std::move(cycle);
         collect_info();
         info.setup_profile.insert(
             info.setup_profile.begin(),
             {"solver_checks", -1, seconds(before - start), faults_before - faults_start,
              cpu_before - cpu_start});
-        const auto cycle_built = std::chrono::steady_clock::now();
-        info.setup_profile.push_back(
-            {"cycle", -1, seconds(cycle_built - built), detail::page_faults() - faults_built,
-             detail::process_cpu_seconds() - cpu_built});
+        // The cycle's construction, phase by phase (KCycle::build_profile).
+        info.setup_profile.insert(info.setup_profile.end(), cycle_profile.begin(),
+                                  cycle_profile.end());
         if (eq.active()) info.memory_bytes += a.memory_bytes();
         break;
       }
@@ -328,13 +326,13 @@ bool Solver::remap(const CsrView& a, std::span<const index_t> old_row) {
     return false;
   }
   // The cycle's construction in the remap's profile too (as in a setup's).
-  std::vector<SetupPhase> cycle_phase;
-  detail::PhaseTimer cycle_timer(cycle_phase);
-  s.precond =
+  auto cycle =
       std::make_unique<KCycle>(*s.hierarchy, s.resolve_cycle(*s.hierarchy), std::move(parts));
-  cycle_timer.done("cycle", -1);
+  const std::vector<SetupPhase> cycle_profile = cycle->build_profile();
+  s.precond = std::move(cycle);
   s.collect_info();  // the hierarchy's profile, then the cycle's
-  s.info.setup_profile.push_back(cycle_phase.front());
+  s.info.setup_profile.insert(s.info.setup_profile.end(), cycle_profile.begin(),
+                              cycle_profile.end());
   s.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s.print_setup("remap");
   return true;

@@ -153,3 +153,44 @@ TEST(LineSmoother, FusedResidualAfterALineSweepIsTheUnfusedOne) {
 }
 
 }  // namespace
+
+namespace {
+
+// A chain whose rows have two strong neighbours (-3, the rows next to them) and four weak ones
+// (-weak, two and three rows away): 6 of an off-diagonal sum of 6 + 4 weak.
+pamg::CsrMatrix dominance_chain(pamg::index_t n, double weak) {
+  pamg::CsrMatrix a;
+  a.rows = a.cols = n;  // row_ptr starts as {0}
+  for (pamg::index_t i = 0; i < n; ++i) {
+    for (pamg::index_t d = -3; d <= 3; ++d) {
+      const pamg::index_t j = i + d;
+      if (j < 0 || j >= n) continue;
+      a.col.push_back(j);
+      a.val.push_back(d == 0 ? 6.0 + 4.0 * weak + 1.0 : (d == 1 || d == -1) ? -3.0 : -weak);
+    }
+    a.row_ptr.push_back(static_cast<pamg::offset_t>(a.col.size()));
+  }
+  return a;
+}
+
+}  // namespace
+
+// find_lines stops early where too few rows can have a strong pair (a necessary test without
+// the ranking's branches, session 12). At weak = 0.5 the interior rows' strong pair carries
+// exactly kDominant = 0.75 of their off-diagonal sum, which strong_pair accepts: the early test
+// must let them through (its bound 2 m1 >= 0.75 total is met with equality). Slightly above it
+// only two rows at each end (fewer weak couplings) keep a pair: 4 rows of 400 in lines.
+TEST(LineSmoother, EarlyRefusalKeepsRowsAtTheDominanceBound) {
+  const pamg::CsrMatrix at_bound = dominance_chain(400, 0.5);
+  pamg::SmootherBlocks sb = pamg::color_blocks(at_bound.view(), 16384);
+  ASSERT_TRUE(pamg::find_lines(at_bound.view(), sb, 0.9));
+  // The interior rows form one line; the rows at the ends (three of each, fewer weak couplings)
+  // are dominated more strongly and join it.
+  EXPECT_EQ(sb.lines.unit_ptr.size(), 2u);
+  const pamg::CsrMatrix above = dominance_chain(400, 0.5001);
+  pamg::SmootherBlocks s = pamg::color_blocks(above.view(), 16384);
+  EXPECT_FALSE(pamg::find_lines(above.view(), s, 0.05));
+  EXPECT_FALSE(s.has_lines());
+  ASSERT_TRUE(pamg::find_lines(above.view(), s, 0.005));  // the two lines of two rows
+  EXPECT_EQ(s.lines.order.size(), 400u);
+}

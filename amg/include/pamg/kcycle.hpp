@@ -135,6 +135,9 @@ class KCycle final : public Preconditioner {
   // What the cycle stores beside the hierarchy at level k: the restricted upper part and the
   // first-sweep ranges.
   double memory_bytes(int k) const;
+  // The construction's phases (colouring, lines, restricted upper parts, first-sweep ranges,
+  // training) per level, timed as HierarchyInfo::setup_profile times the hierarchy's.
+  const std::vector<SetupPhase>& build_profile() const { return build_profile_; }
 
  private:
   struct Work {
@@ -194,6 +197,7 @@ class KCycle final : public Preconditioner {
   bool training_ = false;
   bool constant_kernel_ = false;     // the coarsest matrix is symmetric with zero row sums
   detail::HugeVector<double> coarse_rhs_;  // its right-hand side projected off the constants
+  std::vector<SetupPhase> build_profile_;
 };
 
 }  // namespace pamg
