@@ -40,6 +40,9 @@ struct SetupProfileOptions {
   long long n = 1000000;
   int repeats = 3;
   bool solve = true;
+  // Hand the matrix over (Solver(CsrMatrix&&), as pamg-solve does): the copy each round needs is
+  // made before the setup's clock starts, and the setup has no copy phase.
+  bool hand_over = false;
 };
 
 std::string load1() {
@@ -84,6 +87,8 @@ int run_setup_profile(const SetupProfileOptions& o) {
   const Machine m = describe_machine(o.commit);
   CsvComments comments = machine_comments("pamg-bench setup-profile", m);
   comments.push_back({"solver", o.solver + ", aggregation " + o.aggregation});
+  comments.push_back({"matrix_passed", o.hand_over ? "handed over (moved, as pamg-solve does)"
+                                                   : "as a view (the solver copies it)"});
   comments.push_back({"spmv", "best of 10 fine-level double SpMVs, same process, same round"});
   comments.push_back({"cpu", "cpu_s: process CPU time (all threads) of the phase; "
                              "cpu_spmv_equivalents: cpu_s / the SpMV's best CPU time"});
@@ -108,11 +113,13 @@ int run_setup_profile(const SetupProfileOptions& o) {
         omp_set_num_threads(t);
         Run run;
         std::tie(run.spmv, run.spmv_cpu) = best_spmv(a.view(), 10);
-        const double cpu0 = cpu_now();
         Params params;
         params.krylov.method = parse_krylov(o.solver);
         params.hierarchy.aggregation.kind = parse_aggregation(o.aggregation);
-        Solver s(a.view(), params);
+        CsrMatrix handed;
+        if (o.hand_over) handed = a;  // outside the clock, as pamg-solve's read
+        const double cpu0 = cpu_now();
+        Solver s = o.hand_over ? Solver(std::move(handed), params) : Solver(a.view(), params);
         run.setup_cpu = cpu_now() - cpu0;
         run.setup = s.setup_seconds();
         run.phases = s.hierarchy_info().setup_profile;
@@ -228,6 +235,8 @@ void add_setup_profile(CLI::App& app, int& exit_code) {
   sub->add_option("--aggregation", o->aggregation, "pairwise, quality or auto")
       ->capture_default_str();
   sub->add_flag("!--no-solve", o->solve, "skip the one solve per thread count (iterations)");
+  sub->add_flag("--hand-over", o->hand_over,
+                "move the matrix into the solver as pamg-solve does (a copy made before the clock)");
   sub->add_option("--csv", o->csv, "output CSV")->required();
   sub->add_option("--commit", o->commit, "commit for the CSV header (default: configure time)");
   sub->callback([o, &exit_code] { exit_code = run_setup_profile(*o); });
