@@ -21,6 +21,10 @@ endif()
 add_executable(pamg-bench-kernels bench_kernels.cpp)
 target_link_libraries(pamg-bench-kernels PRIVATE pamg::amg benchmark::benchmark pamg_warnings)
 
+# pamg-bench-pairing (issue 12): the pairing passes alone, time per entry and aggregate hashes.
+add_executable(pamg-bench-pairing pairing_kernel.cpp)
+target_link_libraries(pamg-bench-pairing PRIVATE pamg::amg pamg_warnings)
+
 add_executable(pamg-bench pamg_bench.cpp poisson_compare.cpp bench_common.cpp
   setup_profile.cpp)
 target_link_libraries(pamg-bench PRIVATE pamg::amg CLI11::CLI11 fmt::fmt pamg_warnings)
