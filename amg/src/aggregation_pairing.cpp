@@ -14,6 +14,8 @@
 #include "large_arrays.hpp"
 #include "pamg/aggregation.hpp"
 #include "pamg/error.hpp"
+#include "pamg/huge_vector.hpp"
+#include "pairing_rows.hpp"
 #include "parallel.hpp"
 
 #ifdef _OPENMP
@@ -24,10 +26,14 @@ namespace pamg {
 namespace {
 
 // A thread's arrays, sized for the largest block it pairs and reused for the next blocks
-// (fresh memory costs a page fault per 4 KB page on first touch).
+// (fresh memory costs a page fault per 4 KB page on first touch). The compact graph (col, val)
+// has room for every entry of the block and is never initialised: only the pages its strong
+// entries reach are touched. It grew by doubling before (zero-filled, copied, and new pages at
+// every step: a quarter of the first pass's CPU time on the seed's matrix, session 12).
 struct BlockWork {
-  std::vector<index_t> ptr, col, m, key, relabel;
-  std::vector<double> val;
+  std::vector<index_t> ptr, m, key, relabel;
+  detail::HugeBuffer<index_t> col;
+  detail::HugeBuffer<double> val;
   std::vector<char> marked;
   std::vector<std::vector<index_t>> stack;  // the buckets, one stack of rows per count
 };
@@ -100,8 +106,12 @@ index_t pair_block(const CsrView& s, double strength, const std::vector<char>& e
   w.m.assign(static_cast<std::size_t>(nb), 0);
   // Every entry of a row is written without branches (the strength test is a coin toss per
   // entry on MPS matrices) and the position advanced only for strong ones, so there must be
-  // room for the whole row; the arrays grow to the block's strong entries, not its nnz (which
-  // would be the whole matrix's size with one block).
+  // room for the whole row: at most the block's entries in all.
+  const auto block_nnz = static_cast<std::size_t>(s.row_ptr[hi] - s.row_ptr[lo]);
+  if (w.col.size() < block_nnz) {
+    w.col = detail::HugeBuffer<index_t>(block_nnz);
+    w.val = detail::HugeBuffer<double>(block_nnz);
+  }
   index_t* out_col = w.col.data();
   double* out_val = w.val.data();
   index_t at = 0;
@@ -115,14 +125,6 @@ index_t pair_block(const CsrView& s, double strength, const std::vector<char>& e
       if (s.col[k] != i) most_negative = std::min(most_negative, s.val[k]);
     if (most_negative >= 0) continue;
     const double threshold = strength * most_negative;
-    const auto room = static_cast<std::size_t>(at + (s.row_ptr[i + 1] - s.row_ptr[i]));
-    if (room > w.col.size()) {
-      const std::size_t grown = std::max(room, 2 * w.col.size());
-      w.col.resize(grown);
-      w.val.resize(grown);
-      out_col = w.col.data();
-      out_val = w.val.data();
-    }
     index_t later = 0;
     for (offset_t k = s.row_ptr[i]; k < s.row_ptr[i + 1]; ++k) {
       const index_t j = s.col[k];
@@ -205,19 +207,10 @@ index_t pair_block(const CsrView& s, double strength, const std::vector<char>& e
   return count;
 }
 
-// crossing(r) = entries (i, j) with i < r <= j; with a symmetric pattern it grows from r to
-// r + 1 by the entries above the diagonal in row r less those below it: this step.
-index_t crossing_step(const CsrView& s, index_t r) {
-  index_t below = 0, above = 0;
-  for (offset_t k = s.row_ptr[r]; k < s.row_ptr[r + 1]; ++k) {
-    below += s.col[k] < r;
-    above += s.col[k] > r;
-  }
-  return above - below;
-}
+}  // namespace
 
-// The cuts of pairing_block_starts from crossing[r + 1] = crossing_step(s, r), crossing[0] = 0
-// (summed here in place); 0 < block_rows < rows.
+namespace detail {
+
 std::vector<index_t> starts_from_crossing(std::vector<index_t>& crossing, index_t block_rows) {
   const auto n = static_cast<index_t>(crossing.size()) - 1;
   for (index_t r = 0; r < n; ++r) crossing[r + 1] += crossing[r];
@@ -239,7 +232,7 @@ std::vector<index_t> starts_from_crossing(std::vector<index_t>& crossing, index_
   return starts;
 }
 
-}  // namespace
+}  // namespace detail
 
 Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
                                 bool exclude_dominant, bool symmetric) {
@@ -266,25 +259,22 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
     if (n > detail::kParallelRows)
     for (index_t i = 0; i < n; ++i) {
       if (exclude_dominant) {
-        double diag = 0, off = 0;
-        for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) {
-          const bool d = a.col[k] == i;  // both sums updated: no branch per entry
-          diag += d ? a.val[k] : 0.0;
-          off += d ? 0.0 : std::abs(a.val[k]);
-        }
-        if (diag >= p.diagonal_dominance * off) {
+        const detail::RowScan r = detail::scan_row(a, i, p.diagonal_dominance);
+        if (r.dominant) {
           excluded[i] = 1;
           any_excluded = true;
         }
+        if (blocked) crossing[i + 1] = symmetric ? r.crossing : detail::crossing_step(s, i);
+      } else if (blocked) {
+        crossing[i + 1] = detail::crossing_step(s, i);
       }
-      if (blocked) crossing[i + 1] = crossing_step(s, i);
     }
   }
 
   // Blocks of rows, set by the parameter and the matrix and never by the thread count, pair
   // independently and in parallel: the aggregates are the same at any number of threads.
   const std::vector<index_t> starts =
-      blocked ? starts_from_crossing(crossing, p.block_rows) : std::vector<index_t>{0, n};
+      blocked ? detail::starts_from_crossing(crossing, p.block_rows) : std::vector<index_t>{0, n};
   const auto nblocks = static_cast<index_t>(starts.size()) - 1;
   const bool parallel = nblocks > 1 && n > detail::kParallelRows;
   int threads = 1;
@@ -311,8 +301,8 @@ std::vector<index_t> pairing_block_starts(const CsrView& s, index_t block_rows) 
   if (block_rows <= 0 || block_rows >= n) return {0, n};
   std::vector<index_t> crossing(static_cast<std::size_t>(n) + 1, 0);
 #pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
-  for (index_t r = 0; r < n; ++r) crossing[r + 1] = crossing_step(s, r);
-  return starts_from_crossing(crossing, block_rows);
+  for (index_t r = 0; r < n; ++r) crossing[r + 1] = detail::crossing_step(s, r);
+  return detail::starts_from_crossing(crossing, block_rows);
 }
 
 }  // namespace pamg
