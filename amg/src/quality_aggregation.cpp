@@ -5,7 +5,10 @@
 #include <limits>
 
 #include "block_numbering.hpp"
+#include "large_arrays.hpp"
 #include "pamg/error.hpp"
+#include "pamg/huge_vector.hpp"
+#include "pairing_rows.hpp"
 #include "parallel.hpp"
 
 namespace pamg {
@@ -32,15 +35,29 @@ namespace pamg {
 // a zero sum) would make A_G indefinite: it is taken as zero, as AGMG's splitting is meant for
 // weakly diagonally dominant rows. Positive couplings give a non-positive denominator: never a
 // pair.
-double pair_quality(double a_ii, double a_jj, double a_ij, double t_i, double t_j) {
+namespace {
+
+// pair_quality from 1/a_ii, 1/a_jj (the same quotients pair_quality takes) and t_i, t_j already
+// raised to zero: the pairing loop computes 1/a_ii once per row instead of twice per candidate.
+// Branch-free where the branch is a coin toss: on a matrix with zero row sums (MPS, Neumann)
+// the sign of each rounded t_j is one, so the harmonic mean's quotient is always formed and
+// selected away when a t is zero.
+inline double pair_quality_inv(double inv_i, double inv_j, double a_ij, double t_i, double t_j) {
   constexpr double never = std::numeric_limits<double>::infinity();
-  if (!(a_ii > 0 && a_jj > 0)) return never;
-  t_i = std::max(t_i, 0.0);
-  t_j = std::max(t_j, 0.0);
-  const double harmonic = t_i > 0 && t_j > 0 ? t_i * t_j / (t_i + t_j) : 0.0;
+  if (!(inv_i > 0 && inv_j > 0)) return never;
+  const double sum = t_i + t_j;
+  const double quotient = t_i * t_j / (sum > 0 ? sum : 1.0);
+  const double harmonic = t_i > 0 && t_j > 0 ? quotient : 0.0;
   const double denominator = -a_ij + harmonic;
   if (!(denominator > 0)) return never;
-  return 2.0 / (1.0 / a_ii + 1.0 / a_jj) / denominator;
+  return 2.0 / (inv_i + inv_j) / denominator;
+}
+
+}  // namespace
+
+double pair_quality(double a_ii, double a_jj, double a_ij, double t_i, double t_j) {
+  if (!(a_ii > 0 && a_jj > 0)) return std::numeric_limits<double>::infinity();
+  return pair_quality_inv(1.0 / a_ii, 1.0 / a_jj, a_ij, std::max(t_i, 0.0), std::max(t_j, 0.0));
 }
 
 std::vector<double> symmetric_row_sums(const CsrView& a, bool symmetric) {
@@ -85,42 +102,66 @@ Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, boo
   const CsrView s = symmetric ? a : sym_storage.view();
 
   Aggregates out;
-  out.aggregate.assign(n, -1);
-  std::vector<char> marked(n, 0);
-  std::vector<double> diag(n, 0.0);
+  detail::assign_large(out.aggregate, n, index_t{-1});
+  std::vector<char> marked = detail::large_vector<char>(n, 0);
+  // 1/a_ii where a_ii > 0, else 0 (no pair with that row): one quotient per row, not two per
+  // candidate. Every entry is written below.
+  const detail::HugeBuffer<double> inv(static_cast<std::size_t>(n));
+  // One pass over the rows for the diagonal, the rows left out (as in pairwise_aggregation:
+  // a_ii >= delta sum_j |a_ij|, and empty rows) and the crossing counts of the block cuts.
+  const bool blocked = p.block_rows > 0 && p.block_rows < n;
+  std::vector<index_t> crossing;
+  if (blocked) crossing.assign(static_cast<std::size_t>(n) + 1, 0);
 #pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
   for (index_t i = 0; i < n; ++i) {
-    double off = 0;
-    for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k)
-      if (a.col[k] == i)
-        diag[i] = a.val[k];
-      else
-        off += std::abs(a.val[k]);
-    // Left out as in pairwise_aggregation: a_ii >= delta sum_j |a_ij| (and empty rows).
-    if (exclude_dominant && diag[i] >= p.diagonal_dominance * off) marked[i] = 1;
+    const detail::RowScan r = detail::scan_row(a, i, p.diagonal_dominance);
+    inv[i] = r.diag > 0 ? 1.0 / r.diag : 0.0;
+    if (exclude_dominant && r.dominant) marked[i] = 1;
+    if (blocked) crossing[i + 1] = symmetric ? r.crossing : detail::crossing_step(s, i);
   }
 
-  const std::vector<index_t> starts = pairing_block_starts(s, p.block_rows);
+  const std::vector<index_t> starts =
+      blocked ? detail::starts_from_crossing(crossing, p.block_rows) : std::vector<index_t>{0, n};
   const auto nblocks = static_cast<index_t>(starts.size()) - 1;
   std::vector<index_t> counts(static_cast<std::size_t>(nblocks) + 1, 0);
 #pragma omp parallel for schedule(dynamic, 1) if (nblocks > 1 && n > detail::kParallelRows)
   for (index_t b = 0; b < nblocks; ++b) {
     const index_t lo = starts[b], hi = starts[b + 1];
+    const auto width = static_cast<unsigned>(hi - lo);
     index_t count = 0;
     std::vector<index_t> union_rows;  // level rows of i and its partner (exact quality)
+    std::vector<offset_t> candidates;  // the entries of row i that may pair
     // Natural order, as AGMG: every row before i is marked, so a partner always comes after
     // i and the aggregates are numbered in the order of their first row.
     for (index_t i = lo; i < hi; ++i) {
       if (marked[i]) continue;
       index_t partner = -1;
       double best = std::numeric_limits<double>::infinity();
-      for (offset_t k = s.row_ptr[i]; k < s.row_ptr[i + 1]; ++k) {
-        const index_t j = s.col[k];
-        if (j == i || j < lo || j >= hi || marked[j] || s.val[k] == 0) continue;
-        const double mu = pair_quality(diag[i], diag[j], s.val[k], row_sums[i], row_sums[j]);
-        if (mu < best) {  // the first in column order among equals
-          best = mu;
-          partner = j;
+      const double inv_i = inv[i];
+      if (inv_i > 0) {  // else every mu is infinite
+        // The candidates first, without branches (whether a neighbour is still unmarked is a
+        // coin toss): in the block, not i, unmarked, a nonzero coupling. Another block's marks
+        // are never read (that block pairs meanwhile): outside the block, i's own is.
+        const offset_t begin = s.row_ptr[i], end = s.row_ptr[i + 1];
+        if (candidates.size() < static_cast<std::size_t>(end - begin))
+          candidates.resize(static_cast<std::size_t>(end - begin));
+        std::size_t nc = 0;
+        for (offset_t k = begin; k < end; ++k) {
+          const index_t j = s.col[k];
+          const bool in = static_cast<unsigned>(j - lo) < width;
+          candidates[nc] = k;
+          nc += in & (j != i) & (marked[in ? j : i] == 0) & (s.val[k] != 0);
+        }
+        // Then the smallest mu, the first in column order among equals.
+        const double t_i = std::max(row_sums[i], 0.0);
+        for (std::size_t c = 0; c < nc; ++c) {
+          const offset_t k = candidates[c];
+          const index_t j = s.col[k];
+          const double mu =
+              pair_quality_inv(inv_i, inv[j], s.val[k], t_i, std::max(row_sums[j], 0.0));
+          const bool better = mu < best;
+          best = better ? mu : best;
+          partner = better ? j : partner;
         }
       }
       out.aggregate[i] = count;
