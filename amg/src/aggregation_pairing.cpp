@@ -100,6 +100,7 @@ class Buckets {
 index_t pair_block(const CsrView& s, double strength, const std::vector<char>& excluded,
                    bool any_excluded, index_t lo, index_t hi, index_t* aggregate, BlockWork& w) {
   const index_t nb = hi - lo;
+  std::fill(aggregate + lo, aggregate + hi, index_t{-1});  // rows left out stay -1
   // Strong set S_i: j with -s_ij >= beta max_k(-s_ik), j not left out; kept when j is in the
   // block (local column, in column order), counted in m_i when j is in a later block.
   w.ptr.resize(static_cast<std::size_t>(nb) + 1);
@@ -211,9 +212,12 @@ index_t pair_block(const CsrView& s, double strength, const std::vector<char>& e
 
 namespace detail {
 
-std::vector<index_t> starts_from_crossing(std::vector<index_t>& crossing, index_t block_rows) {
-  const auto n = static_cast<index_t>(crossing.size()) - 1;
-  for (index_t r = 0; r < n; ++r) crossing[r + 1] += crossing[r];
+std::vector<index_t> starts_from_crossing(std::span<index_t> step, index_t block_rows) {
+  const auto n = static_cast<index_t>(step.size());
+  // In place: step[r] becomes crossing(r + 1), so crossing(r) = step[r - 1] for r >= 1 (every
+  // cut is past row 0).
+  for (index_t r = 1; r < n; ++r) step[r] += step[r - 1];
+  const auto crossing = [&](index_t r) { return step[r - 1]; };
   std::vector<index_t> starts{0};
   const index_t window = block_rows / 4;
   for (long long target = block_rows; target < n; target += block_rows) {
@@ -222,8 +226,8 @@ std::vector<index_t> starts_from_crossing(std::vector<index_t>& crossing, index_
     const index_t hi = std::min<index_t>(n - 1, t + window);
     index_t best = -1;
     for (index_t r = lo; r <= hi; ++r)
-      if (best < 0 || crossing[r] < crossing[best] ||
-          (crossing[r] == crossing[best] && std::abs(r - t) < std::abs(best - t)))
+      if (best < 0 || crossing(r) < crossing(best) ||
+          (crossing(r) == crossing(best) && std::abs(r - t) < std::abs(best - t)))
         best = r;
     if (best > starts.back()) starts.push_back(best);
   }
@@ -249,10 +253,11 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
   // One pass over the rows for two things (each was a pass of its own, about one fine SpMV each
   // on the seed's matrix): the rows left out, strongly diagonally dominant (a_ii >= delta
   // sum_j |a_ij|, which includes rows without off-diagonal entries: Dirichlet rows kept in the
-  // system), and the crossing counts that place the block cuts (pairing_block_starts).
+  // system), and the crossing counts that place the block cuts (pairing_block_starts), held
+  // in the aggregate numbers until the cuts are placed (pair_block then writes every row of its
+  // block): a 4 MB array less to touch on the seed's matrix, 1 000 page faults in a fresh process.
   const bool blocked = p.block_rows > 0 && p.block_rows < n;
-  std::vector<index_t> crossing;
-  if (blocked) crossing.assign(static_cast<std::size_t>(n) + 1, 0);
+  const std::span<index_t> crossing(out.aggregate);
   bool any_excluded = false;
   if (exclude_dominant || blocked) {
 #pragma omp parallel for schedule(static) reduction(|| : any_excluded) \
@@ -264,9 +269,9 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
           excluded[i] = 1;
           any_excluded = true;
         }
-        if (blocked) crossing[i + 1] = symmetric ? r.crossing : detail::crossing_step(s, i);
+        if (blocked) crossing[i] = symmetric ? r.crossing : detail::crossing_step(s, i);
       } else if (blocked) {
-        crossing[i + 1] = detail::crossing_step(s, i);
+        crossing[i] = detail::crossing_step(s, i);
       }
     }
   }
@@ -299,10 +304,10 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
 std::vector<index_t> pairing_block_starts(const CsrView& s, index_t block_rows) {
   const index_t n = s.rows;
   if (block_rows <= 0 || block_rows >= n) return {0, n};
-  std::vector<index_t> crossing(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<index_t> step(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
-  for (index_t r = 0; r < n; ++r) crossing[r + 1] = detail::crossing_step(s, r);
-  return detail::starts_from_crossing(crossing, block_rows);
+  for (index_t r = 0; r < n; ++r) step[r] = detail::crossing_step(s, r);
+  return detail::starts_from_crossing(step, block_rows);
 }
 
 }  // namespace pamg

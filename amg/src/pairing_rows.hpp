@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "pamg/csr.hpp"
@@ -79,8 +80,8 @@ inline index_t crossing_step(const CsrView& s, index_t r) {
   return above - below;
 }
 
-// The cuts of pairing_block_starts from crossing[r + 1] = crossing_step(s, r), crossing[0] = 0
-// (summed here in place); 0 < block_rows < rows (aggregation_pairing.cpp).
-std::vector<index_t> starts_from_crossing(std::vector<index_t>& crossing, index_t block_rows);
+// The cuts of pairing_block_starts from step[r] = crossing_step(s, r) (the array is summed in
+// place); 0 < block_rows < rows = step.size() (aggregation_pairing.cpp).
+std::vector<index_t> starts_from_crossing(std::span<index_t> step, index_t block_rows);
 
 }  // namespace pamg::detail

@@ -61,7 +61,8 @@ double pair_quality(double a_ii, double a_jj, double a_ij, double t_i, double t_
 }
 
 std::vector<double> symmetric_row_sums(const CsrView& a, bool symmetric) {
-  std::vector<double> t(a.rows, 0.0);
+  // Advised as a large array: 2 000 page faults fewer for the seed's 10^6 rows.
+  std::vector<double> t = detail::large_vector<double>(a.rows, 0.0);
 #pragma omp parallel for schedule(static) if (a.rows > detail::kParallelRows)
   for (index_t i = 0; i < a.rows; ++i) {
     double s = 0;
@@ -108,16 +109,16 @@ Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, boo
   // candidate. Every entry is written below.
   const detail::HugeBuffer<double> inv(static_cast<std::size_t>(n));
   // One pass over the rows for the diagonal, the rows left out (as in pairwise_aggregation:
-  // a_ii >= delta sum_j |a_ij|, and empty rows) and the crossing counts of the block cuts.
+  // a_ii >= delta sum_j |a_ij|, and empty rows) and the crossing counts of the block cuts, held
+  // in the aggregate numbers until the cuts are placed (as in pairwise_aggregation).
   const bool blocked = p.block_rows > 0 && p.block_rows < n;
-  std::vector<index_t> crossing;
-  if (blocked) crossing.assign(static_cast<std::size_t>(n) + 1, 0);
+  const std::span<index_t> crossing(out.aggregate);
 #pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
   for (index_t i = 0; i < n; ++i) {
     const detail::RowScan r = detail::scan_row(a, i, p.diagonal_dominance);
     inv[i] = r.diag > 0 ? 1.0 / r.diag : 0.0;
     if (exclude_dominant && r.dominant) marked[i] = 1;
-    if (blocked) crossing[i + 1] = symmetric ? r.crossing : detail::crossing_step(s, i);
+    if (blocked) crossing[i] = symmetric ? r.crossing : detail::crossing_step(s, i);
   }
 
   const std::vector<index_t> starts =
@@ -128,6 +129,7 @@ Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, boo
   for (index_t b = 0; b < nblocks; ++b) {
     const index_t lo = starts[b], hi = starts[b + 1];
     const auto width = static_cast<unsigned>(hi - lo);
+    std::fill(out.aggregate.begin() + lo, out.aggregate.begin() + hi, index_t{-1});
     index_t count = 0;
     std::vector<index_t> union_rows;  // level rows of i and its partner (exact quality)
     std::vector<offset_t> candidates;  // the entries of row i that may pair
