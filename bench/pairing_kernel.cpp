@@ -8,6 +8,7 @@
 //       --threads 1,2 --repeats 5
 #include <malloc.h>
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cinttypes>
@@ -15,7 +16,6 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <sys/resource.h>
 #include <string>
 #include <vector>
 
@@ -39,23 +39,10 @@ long long minor_faults() {
 }
 
 double wall_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// FNV-1a over the aggregate numbers and the count.
-std::uint64_t hash(const pamg::Aggregates& a) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](std::int64_t v) {
-    for (int b = 0; b < 8; ++b) {
-      h ^= static_cast<std::uint64_t>(v >> (8 * b)) & 0xffu;
-      h *= 1099511628211ull;
-    }
-  };
-  for (pamg::index_t c : a.aggregate) mix(c);
-  mix(a.count);
-  return h;
-}
+std::uint64_t hash(const pamg::Aggregates& a) { return pamg::aggregates_hash(a); }
 
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
@@ -93,10 +80,11 @@ Timing best_of(int repeats, F&& f, pamg::Aggregates& out) {
 void report(const char* kind, int threads, int level, int pass, const pamg::CsrView& a,
             const Timing& t, const pamg::Aggregates& agg) {
   const double nnz = static_cast<double>(a.nnz());
-  std::printf("%-9s t=%d level %d pass %d  rows %9d nnz %10.0f  cpu %.4f s wall %.4f s  "
-              "%.2f ns/entry (cpu)  faults %lld  aggregates %d  hash %016" PRIx64 "\n",
-              kind, threads, level, pass, a.rows, nnz, t.cpu, t.wall, 1e9 * t.cpu / nnz, t.faults,
-              agg.count, hash(agg));
+  std::printf(
+      "%-9s t=%d level %d pass %d  rows %9d nnz %10.0f  cpu %.4f s wall %.4f s  "
+      "%.2f ns/entry (cpu)  faults %lld  aggregates %d  hash %016" PRIx64 "\n",
+      kind, threads, level, pass, a.rows, nnz, t.cpu, t.wall, 1e9 * t.cpu / nnz, t.faults,
+      agg.count, hash(agg));
 }
 
 }  // namespace
@@ -114,12 +102,18 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (arg == "--matrix") matrix = value();
-    else if (arg == "--kinds") kinds = value();
-    else if (arg == "--threads") threads = value();
-    else if (arg == "--repeats") repeats = std::stoi(value());
-    else if (arg == "--levels") levels = std::stoi(value());
-    else if (arg == "--keep-memory") keep_memory = true;
+    if (arg == "--matrix")
+      matrix = value();
+    else if (arg == "--kinds")
+      kinds = value();
+    else if (arg == "--threads")
+      threads = value();
+    else if (arg == "--repeats")
+      repeats = std::stoi(value());
+    else if (arg == "--levels")
+      levels = std::stoi(value());
+    else if (arg == "--keep-memory")
+      keep_memory = true;
     else {
       std::fprintf(stderr,
                    "usage: pamg-bench-pairing --matrix FILE [--kinds pairwise,quality] "

@@ -51,6 +51,19 @@ CsrMatrix symmetric_part(const CsrView& a) {
   return s;
 }
 
+std::uint64_t aggregates_hash(const Aggregates& a) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](std::int64_t v) {
+    for (int b = 0; b < 8; ++b) {
+      h ^= static_cast<std::uint64_t>(v >> (8 * b)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  };
+  for (index_t c : a.aggregate) mix(c);
+  mix(a.count);
+  return h;
+}
+
 Aggregates compose(const Aggregates& first, const Aggregates& second) {
   Aggregates out;
   out.count = second.count;

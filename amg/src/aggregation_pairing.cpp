@@ -12,10 +12,10 @@
 
 #include "block_numbering.hpp"
 #include "large_arrays.hpp"
+#include "pairing_rows.hpp"
 #include "pamg/aggregation.hpp"
 #include "pamg/error.hpp"
 #include "pamg/huge_vector.hpp"
-#include "pairing_rows.hpp"
 #include "parallel.hpp"
 
 #ifdef _OPENMP

@@ -60,8 +60,8 @@ inline RowScan scan_row(const CsrView& a, index_t i, double delta) {
   // sum of |a_ij|, and the product by delta rounds once more: past 4 (entries + 2) epsilons
   // the two orders cannot decide differently.
   const double bound = delta * (off0 + off1);
-  const double margin = 4.0 * static_cast<double>(end - begin + 2) *
-                        std::numeric_limits<double>::epsilon();
+  const double margin =
+      4.0 * static_cast<double>(end - begin + 2) * std::numeric_limits<double>::epsilon();
   if (std::abs(r.diag - bound) > margin * (std::abs(r.diag) + bound))
     r.dominant = r.diag >= bound;
   else

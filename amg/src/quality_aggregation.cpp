@@ -6,9 +6,9 @@
 
 #include "block_numbering.hpp"
 #include "large_arrays.hpp"
+#include "pairing_rows.hpp"
 #include "pamg/error.hpp"
 #include "pamg/huge_vector.hpp"
-#include "pairing_rows.hpp"
 #include "parallel.hpp"
 
 namespace pamg {

@@ -24,18 +24,7 @@ namespace {
 
 using pamg::index_t;
 
-std::uint64_t hash(const pamg::Aggregates& a) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](std::int64_t v) {
-    for (int b = 0; b < 8; ++b) {
-      h ^= static_cast<std::uint64_t>(v >> (8 * b)) & 0xffu;
-      h *= 1099511628211ull;
-    }
-  };
-  for (index_t c : a.aggregate) mix(c);
-  mix(a.count);
-  return h;
-}
+std::uint64_t hash(const pamg::Aggregates& a) { return pamg::aggregates_hash(a); }
 
 struct Case {
   const char* name;
@@ -61,9 +50,9 @@ std::pair<std::uint64_t, std::uint64_t> two_passes(const pamg::CsrMatrix& a, boo
   p.block_rows = block_rows;
   std::vector<double> sums;
   if (quality) sums = pamg::symmetric_row_sums(a.view(), symmetric);
-  const pamg::Aggregates first =
-      quality ? pamg::quality_aggregation(a.view(), p, true, symmetric, sums)
-              : pamg::pairwise_aggregation(a.view(), p, true, symmetric);
+  const pamg::Aggregates first = quality
+                                     ? pamg::quality_aggregation(a.view(), p, true, symmetric, sums)
+                                     : pamg::pairwise_aggregation(a.view(), p, true, symmetric);
   const pamg::CsrMatrix pairs = pamg::galerkin(a.view(), first);
   if (quality) sums = pamg::aggregate_sums(first, sums);
   const pamg::Aggregates second =
@@ -104,12 +93,12 @@ TEST(PairingIdentity, AggregatesAreThoseOfTheCodeBeforeTheRewrite) {
           for (const Expected& e : kExpected) {
             if (std::string(e.name) == c.name && e.quality == quality &&
                 e.block_rows == block_rows) {
-              EXPECT_EQ(first, e.first) << c.name << (quality ? " quality" : " pairwise")
-                                        << " blocks " << block_rows << " threads " << threads
-                                        << ": first pass";
-              EXPECT_EQ(second, e.second) << c.name << (quality ? " quality" : " pairwise")
-                                          << " blocks " << block_rows << " threads " << threads
-                                          << ": second pass";
+              EXPECT_EQ(first, e.first)
+                  << c.name << (quality ? " quality" : " pairwise") << " blocks " << block_rows
+                  << " threads " << threads << ": first pass";
+              EXPECT_EQ(second, e.second)
+                  << c.name << (quality ? " quality" : " pairwise") << " blocks " << block_rows
+                  << " threads " << threads << ": second pass";
               ++checked;
             }
           }

@@ -1,6 +1,7 @@
 #pragma once
 // Pairwise aggregation (Notay 2010, "An aggregation-based algebraic multigrid method", ETNA 37;
 // Napov & Notay 2012, SISC 34) and the Galerkin coarse matrix of piecewise-constant prolongation.
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -35,6 +36,11 @@ std::vector<index_t> pairing_block_starts(const CsrView& s, index_t block_rows);
 
 // The symmetric part (A + A^T)/2, rows sorted by column.
 CsrMatrix symmetric_part(const CsrView& a);
+
+// An FNV-1a hash of the aggregate numbers and the count: compares the aggregates of two builds
+// or thread counts without keeping them (tests/amg/test_pairing_identity.cpp,
+// pamg-bench-pairing).
+std::uint64_t aggregates_hash(const Aggregates& a);
 
 // Composes two levels of aggregation: result[i] = second[first[i]].
 Aggregates compose(const Aggregates& first, const Aggregates& second);
