@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -107,5 +108,40 @@ TEST(PairingIdentity, AggregatesAreThoseOfTheCodeBeforeTheRewrite) {
   omp_set_num_threads(saved);
   if (!print) {
     EXPECT_EQ(checked, 6 * 2 * 3 * 2);  // every case has its expected hashes
+  }
+}
+
+// The dominance test sums |a_ij| in two interleaved halves for speed and must leave out exactly
+// the rows the column-order sum does. Row 0 below: a_00 = 5 and off-diagonal magnitudes 1, u, u,
+// u (u = 2^-53). In column order 1 + u + u + u rounds to 1, so a_00 >= 5 * 1 leaves the row out;
+// the halves give 1 + 2^-52, whose bound 5 (1 + 2^-52) rounds above 5. The re-check in column
+// order near the bound must keep the row out; with a_00 one ulp below 5 it must pair.
+TEST(PairingIdentity, DominanceTestIsTheColumnOrderOneAtItsBound) {
+  const double u = std::ldexp(1.0, -53);
+  for (const double a00 : {5.0, std::nextafter(5.0, 0.0)}) {
+    std::vector<index_t> ri, ci;
+    std::vector<double> v;
+    auto add = [&](index_t i, index_t j, double x) {
+      ri.push_back(i), ci.push_back(j), v.push_back(x);
+    };
+    add(0, 0, a00);
+    const double off[] = {-1.0, -u, -u, -u};
+    for (index_t j = 1; j <= 4; ++j) {
+      add(0, j, off[j - 1]);
+      add(j, 0, off[j - 1]);
+      add(j, j, 1.0);
+    }
+    const pamg::CsrMatrix a = pamg::from_triplets(5, 5, ri, ci, v, pamg::Duplicates::sum);
+    // The definition: a_ii >= delta sum_{j != i} |a_ij|, summed in column order.
+    pamg::AggregationParams p;
+    double column_order = 0;
+    for (const double x : off) column_order += std::abs(x);
+    const bool dominant = a00 >= p.diagonal_dominance * column_order;
+    EXPECT_EQ(dominant, a00 == 5.0);  // the case is what the comment says
+    const pamg::Aggregates plain = pamg::pairwise_aggregation(a.view(), p, true, true);
+    const std::vector<double> sums = pamg::symmetric_row_sums(a.view(), true);
+    const pamg::Aggregates quality = pamg::quality_aggregation(a.view(), p, true, true, sums);
+    EXPECT_EQ(plain.aggregate[0] < 0, dominant) << "plain pairing, a_00 = " << a00;
+    EXPECT_EQ(quality.aggregate[0] < 0, dominant) << "quality pairing, a_00 = " << a00;
   }
 }
