@@ -12,8 +12,10 @@
 
 #include "block_numbering.hpp"
 #include "large_arrays.hpp"
+#include "pairing_rows.hpp"
 #include "pamg/aggregation.hpp"
 #include "pamg/error.hpp"
+#include "pamg/huge_vector.hpp"
 #include "parallel.hpp"
 
 #ifdef _OPENMP
@@ -24,10 +26,14 @@ namespace pamg {
 namespace {
 
 // A thread's arrays, sized for the largest block it pairs and reused for the next blocks
-// (fresh memory costs a page fault per 4 KB page on first touch).
+// (fresh memory costs a page fault per 4 KB page on first touch). The compact graph (col, val)
+// has room for every entry of the block and is never initialised: only the pages its strong
+// entries reach are touched. It grew by doubling before (zero-filled, copied, and new pages at
+// every step: a quarter of the first pass's CPU time on the seed's matrix, session 12).
 struct BlockWork {
-  std::vector<index_t> ptr, col, m, key, relabel;
-  std::vector<double> val;
+  std::vector<index_t> ptr, m, key, relabel;
+  detail::HugeBuffer<index_t> col;
+  detail::HugeBuffer<double> val;
   std::vector<char> marked;
   std::vector<std::vector<index_t>> stack;  // the buckets, one stack of rows per count
 };
@@ -94,14 +100,19 @@ class Buckets {
 index_t pair_block(const CsrView& s, double strength, const std::vector<char>& excluded,
                    bool any_excluded, index_t lo, index_t hi, index_t* aggregate, BlockWork& w) {
   const index_t nb = hi - lo;
+  std::fill(aggregate + lo, aggregate + hi, index_t{-1});  // rows left out stay -1
   // Strong set S_i: j with -s_ij >= beta max_k(-s_ik), j not left out; kept when j is in the
   // block (local column, in column order), counted in m_i when j is in a later block.
   w.ptr.resize(static_cast<std::size_t>(nb) + 1);
   w.m.assign(static_cast<std::size_t>(nb), 0);
   // Every entry of a row is written without branches (the strength test is a coin toss per
   // entry on MPS matrices) and the position advanced only for strong ones, so there must be
-  // room for the whole row; the arrays grow to the block's strong entries, not its nnz (which
-  // would be the whole matrix's size with one block).
+  // room for the whole row: at most the block's entries in all.
+  const auto block_nnz = static_cast<std::size_t>(s.row_ptr[hi] - s.row_ptr[lo]);
+  if (w.col.size() < block_nnz) {
+    w.col = detail::HugeBuffer<index_t>(block_nnz);
+    w.val = detail::HugeBuffer<double>(block_nnz);
+  }
   index_t* out_col = w.col.data();
   double* out_val = w.val.data();
   index_t at = 0;
@@ -115,14 +126,6 @@ index_t pair_block(const CsrView& s, double strength, const std::vector<char>& e
       if (s.col[k] != i) most_negative = std::min(most_negative, s.val[k]);
     if (most_negative >= 0) continue;
     const double threshold = strength * most_negative;
-    const auto room = static_cast<std::size_t>(at + (s.row_ptr[i + 1] - s.row_ptr[i]));
-    if (room > w.col.size()) {
-      const std::size_t grown = std::max(room, 2 * w.col.size());
-      w.col.resize(grown);
-      w.val.resize(grown);
-      out_col = w.col.data();
-      out_val = w.val.data();
-    }
     index_t later = 0;
     for (offset_t k = s.row_ptr[i]; k < s.row_ptr[i + 1]; ++k) {
       const index_t j = s.col[k];
@@ -205,22 +208,16 @@ index_t pair_block(const CsrView& s, double strength, const std::vector<char>& e
   return count;
 }
 
-// crossing(r) = entries (i, j) with i < r <= j; with a symmetric pattern it grows from r to
-// r + 1 by the entries above the diagonal in row r less those below it: this step.
-index_t crossing_step(const CsrView& s, index_t r) {
-  index_t below = 0, above = 0;
-  for (offset_t k = s.row_ptr[r]; k < s.row_ptr[r + 1]; ++k) {
-    below += s.col[k] < r;
-    above += s.col[k] > r;
-  }
-  return above - below;
-}
+}  // namespace
 
-// The cuts of pairing_block_starts from crossing[r + 1] = crossing_step(s, r), crossing[0] = 0
-// (summed here in place); 0 < block_rows < rows.
-std::vector<index_t> starts_from_crossing(std::vector<index_t>& crossing, index_t block_rows) {
-  const auto n = static_cast<index_t>(crossing.size()) - 1;
-  for (index_t r = 0; r < n; ++r) crossing[r + 1] += crossing[r];
+namespace detail {
+
+std::vector<index_t> starts_from_crossing(std::span<index_t> step, index_t block_rows) {
+  const auto n = static_cast<index_t>(step.size());
+  // In place: step[r] becomes crossing(r + 1), so crossing(r) = step[r - 1] for r >= 1 (every
+  // cut is past row 0).
+  for (index_t r = 1; r < n; ++r) step[r] += step[r - 1];
+  const auto crossing = [&](index_t r) { return step[r - 1]; };
   std::vector<index_t> starts{0};
   const index_t window = block_rows / 4;
   for (long long target = block_rows; target < n; target += block_rows) {
@@ -229,8 +226,8 @@ std::vector<index_t> starts_from_crossing(std::vector<index_t>& crossing, index_
     const index_t hi = std::min<index_t>(n - 1, t + window);
     index_t best = -1;
     for (index_t r = lo; r <= hi; ++r)
-      if (best < 0 || crossing[r] < crossing[best] ||
-          (crossing[r] == crossing[best] && std::abs(r - t) < std::abs(best - t)))
+      if (best < 0 || crossing(r) < crossing(best) ||
+          (crossing(r) == crossing(best) && std::abs(r - t) < std::abs(best - t)))
         best = r;
     if (best > starts.back()) starts.push_back(best);
   }
@@ -239,7 +236,7 @@ std::vector<index_t> starts_from_crossing(std::vector<index_t>& crossing, index_
   return starts;
 }
 
-}  // namespace
+}  // namespace detail
 
 Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
                                 bool exclude_dominant, bool symmetric) {
@@ -256,35 +253,33 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
   // One pass over the rows for two things (each was a pass of its own, about one fine SpMV each
   // on the seed's matrix): the rows left out, strongly diagonally dominant (a_ii >= delta
   // sum_j |a_ij|, which includes rows without off-diagonal entries: Dirichlet rows kept in the
-  // system), and the crossing counts that place the block cuts (pairing_block_starts).
+  // system), and the crossing counts that place the block cuts (pairing_block_starts), held
+  // in the aggregate numbers until the cuts are placed (pair_block then writes every row of its
+  // block): a 4 MB array less to touch on the seed's matrix, 1 000 page faults in a fresh process.
   const bool blocked = p.block_rows > 0 && p.block_rows < n;
-  std::vector<index_t> crossing;
-  if (blocked) crossing.assign(static_cast<std::size_t>(n) + 1, 0);
+  const std::span<index_t> crossing(out.aggregate);
   bool any_excluded = false;
   if (exclude_dominant || blocked) {
 #pragma omp parallel for schedule(static) reduction(|| : any_excluded) \
     if (n > detail::kParallelRows)
     for (index_t i = 0; i < n; ++i) {
       if (exclude_dominant) {
-        double diag = 0, off = 0;
-        for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) {
-          const bool d = a.col[k] == i;  // both sums updated: no branch per entry
-          diag += d ? a.val[k] : 0.0;
-          off += d ? 0.0 : std::abs(a.val[k]);
-        }
-        if (diag >= p.diagonal_dominance * off) {
+        const detail::RowScan r = detail::scan_row(a, i, p.diagonal_dominance);
+        if (r.dominant) {
           excluded[i] = 1;
           any_excluded = true;
         }
+        if (blocked) crossing[i] = symmetric ? r.crossing : detail::crossing_step(s, i);
+      } else if (blocked) {
+        crossing[i] = detail::crossing_step(s, i);
       }
-      if (blocked) crossing[i + 1] = crossing_step(s, i);
     }
   }
 
   // Blocks of rows, set by the parameter and the matrix and never by the thread count, pair
   // independently and in parallel: the aggregates are the same at any number of threads.
   const std::vector<index_t> starts =
-      blocked ? starts_from_crossing(crossing, p.block_rows) : std::vector<index_t>{0, n};
+      blocked ? detail::starts_from_crossing(crossing, p.block_rows) : std::vector<index_t>{0, n};
   const auto nblocks = static_cast<index_t>(starts.size()) - 1;
   const bool parallel = nblocks > 1 && n > detail::kParallelRows;
   int threads = 1;
@@ -309,10 +304,10 @@ Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
 std::vector<index_t> pairing_block_starts(const CsrView& s, index_t block_rows) {
   const index_t n = s.rows;
   if (block_rows <= 0 || block_rows >= n) return {0, n};
-  std::vector<index_t> crossing(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<index_t> step(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
-  for (index_t r = 0; r < n; ++r) crossing[r + 1] = crossing_step(s, r);
-  return starts_from_crossing(crossing, block_rows);
+  for (index_t r = 0; r < n; ++r) step[r] = detail::crossing_step(s, r);
+  return detail::starts_from_crossing(step, block_rows);
 }
 
 }  // namespace pamg
