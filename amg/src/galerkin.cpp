@@ -1,7 +1,13 @@
 // The Galerkin coarse matrix of piecewise-constant prolongation (pamg/aggregation.hpp).
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <memory>
+#include <utility>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "large_arrays.hpp"
 #include "pamg/aggregation.hpp"
@@ -20,6 +26,77 @@ namespace {
 template <class T>
 void append(std::vector<T>& v, const T* p, std::size_t n) {
   for (std::size_t k = 0; k < n; ++k) v.push_back(p[k]);  // inline: a memmove call per row cost more
+}
+
+// Sorts a scratch row of n (col, val) pairs by column in place: insertion sort.
+inline void insertion_sort(index_t* sc, double* sv, offset_t n) {
+  for (offset_t p = 1; p < n; ++p) {
+    const index_t cj = sc[p];
+    const double cv = sv[p];
+    offset_t q = p;
+    while (q > 0 && sc[q - 1] > cj) {
+      sc[q] = sc[q - 1];
+      sv[q] = sv[q - 1];
+      --q;
+    }
+    sc[q] = cj;
+    sv[q] = cv;
+  }
+}
+
+#if defined(__SSE2__)
+// Rank sort of a scratch row of n <= 4 Vectors columns (distinct: one entry per coarse column)
+// into out_col/out_val: each entry's place is the number of smaller columns, counted four at a
+// time without branches. sc must have room for 4 Vectors entries (the tail is overwritten). The
+// insertion sort's loop exits are mispredicted on particle matrices (the seed's fine -> pairs
+// product: 1.4 of a coarse row's 10.7 entries move, 4.2 places in all; without any sort the
+// product took 13 % less); this sort recovers a part of it (log, "Session 12: the Galerkin
+// kernel").
+template <int Vectors>
+inline void rank_sort(index_t* sc, const double* sv, offset_t n, index_t* out_col,
+                      double* out_val) {
+  for (offset_t p = n; p < 4 * Vectors; ++p) sc[p] = INT32_MAX;
+  __m128i r[Vectors];
+  for (int q = 0; q < Vectors; ++q)
+    r[q] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sc + 4 * q));
+  for (offset_t p = 0; p < n; ++p) {
+    const __m128i b = _mm_set1_epi32(sc[p]);
+    __m128i c = _mm_cmplt_epi32(r[0], b);
+    for (int q = 1; q < Vectors; ++q) c = _mm_add_epi32(c, _mm_cmplt_epi32(r[q], b));
+    c = _mm_add_epi32(c, _mm_shuffle_epi32(c, 0x4e));
+    c = _mm_add_epi32(c, _mm_shuffle_epi32(c, 0xb1));
+    const int rank = -_mm_cvtsi128_si32(c);  // each lane's compare is 0 or -1
+    out_col[rank] = sc[p];
+    out_val[rank] = sv[p];
+  }
+}
+#endif
+
+// Sorts the scratch row (n entries, room for n + kSortPad) by column; returns where the sorted
+// row is: (sc, sv) itself or (oc, ov), which hold kRankSortMax entries. Rank sort on the rows of
+// particle matrices (Ranks, as build_rows' Selects: use_selects). On grid stencils the rows are
+// short and nearly sorted, the insertion sort's branches are learnt, and the rank sort was
+// slower (2D 5-point, 10^6 rows, fine -> pairs: 0.021 s CPU against 0.026 s).
+constexpr offset_t kRankSortMax = 32, kSortPad = 32;
+constexpr index_t kPrefetchRows = 16;  // build_rows' prefetch distance, in coarse rows
+template <bool Ranks>
+inline std::pair<const index_t*, const double*> sort_row(index_t* sc, double* sv, offset_t n,
+                                                         index_t* oc, double* ov) {
+#if defined(__SSE2__)
+  if constexpr (Ranks) {
+    if (n <= 16) {
+      rank_sort<4>(sc, sv, n, oc, ov);
+      return {oc, ov};
+    }
+    if (n <= kRankSortMax) {
+      rank_sort<8>(sc, sv, n, oc, ov);
+      return {oc, ov};
+    }
+  }
+#endif
+  (void)oc, (void)ov;
+  insertion_sort(sc, sv, n);
+  return {sc, sv};
 }
 
 // Coarse rows [begin, end) appended to col/val, each sorted by column; their lengths go to
@@ -49,14 +126,31 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
   offset_t* where = where_array.data();
   thread_local std::vector<index_t> scratch_col;
   thread_local std::vector<double> scratch_val;
+  index_t oc[kRankSortMax];  // the sorted row (sort_row)
+  double ov[kRankSortMax];
   for (index_t ic = begin; ic < end; ++ic) {
+    // The fine rows of the coarse row kPrefetchRows ahead: its first member's rows follow the
+    // last ones, but its partner is anywhere up to a grid line or two away, and its entries
+    // came from memory. Their first cache lines of columns and values (24 entries; most rows
+    // of particle matrices, every row of a stencil): on the seed's fine -> pairs product
+    // 0.085 -> 0.082 s CPU with the rank sort (2D 5-point 0.027 -> 0.023 with both; MPS 3D,
+    // 118 entries a row, unchanged; log, "Session 12: the Galerkin kernel").
+    if (ic + kPrefetchRows < end)
+      for (index_t m = first[ic + kPrefetchRows]; m < first[ic + kPrefetchRows + 1]; ++m) {
+        const offset_t k0 = row_ptr[member[m]];
+        __builtin_prefetch(fine_col + k0);
+        __builtin_prefetch(fine_col + k0 + 16);
+        __builtin_prefetch(fine_val + k0);
+        __builtin_prefetch(fine_val + k0 + 8);
+        __builtin_prefetch(fine_val + k0 + 16);
+      }
     const auto row_start = static_cast<offset_t>(col.size());
     offset_t bound = 0;
     for (index_t m = first[ic]; m < first[ic + 1]; ++m)
       bound += row_ptr[member[m] + 1] - row_ptr[member[m]];
-    if (static_cast<std::size_t>(bound) >= scratch_col.size()) {
-      scratch_col.resize(static_cast<std::size_t>(bound) + 1);
-      scratch_val.resize(static_cast<std::size_t>(bound) + 1);
+    if (static_cast<std::size_t>(bound + kSortPad) >= scratch_col.size()) {
+      scratch_col.resize(static_cast<std::size_t>(bound + kSortPad) + 1);
+      scratch_val.resize(static_cast<std::size_t>(bound + kSortPad) + 1);
     }
     index_t* sc = scratch_col.data();
     double* sv = scratch_val.data();
@@ -64,7 +158,8 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
     sv[0] = 0.0;
     for (index_t m = first[ic]; m < first[ic + 1]; ++m) {
       const index_t i = member[m];
-      for (offset_t k = row_ptr[i]; k < row_ptr[i + 1]; ++k) {
+      const offset_t row_end = row_ptr[i + 1];  // a local: else reloaded after every store
+      for (offset_t k = row_ptr[i]; k < row_end; ++k) {
         const index_t jc = aggregate[fine_col[k]];
         if (jc < 0) continue;  // rows left out: rare, a predictable branch
         const offset_t w = where[jc] - row_start;
@@ -87,21 +182,9 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
         }
       }
     }
-    // Sort the (short) row by column: insertion sort of (col, val) pairs.
-    for (offset_t p = 1; p < n; ++p) {
-      const index_t cj = sc[p];
-      const double cv = sv[p];
-      offset_t q = p;
-      while (q > 0 && sc[q - 1] > cj) {
-        sc[q] = sc[q - 1];
-        sv[q] = sv[q - 1];
-        --q;
-      }
-      sc[q] = cj;
-      sv[q] = cv;
-    }
-    append(col, sc, static_cast<std::size_t>(n));
-    append(val, sv, static_cast<std::size_t>(n));
+    const auto [sorted_col, sorted_val] = sort_row<Selects>(sc, sv, n, oc, ov);
+    append(col, sorted_col, static_cast<std::size_t>(n));
+    append(val, sorted_val, static_cast<std::size_t>(n));
     len[ic] = n;
   }
 }

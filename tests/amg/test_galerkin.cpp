@@ -110,4 +110,37 @@ TEST(Galerkin, SmallerCallAfterALargerOneAtTwoThreads) {
   EXPECT_EQ(c.val, ref.val);
 }
 
+TEST(Galerkin, EverySortOfACoarseRowAtOneAndTwoThreads) {
+  // Particle-like rows (13 entries, galerkin.cpp's selects and rank sort) in aggregates of 1, 2
+  // and 3 rows, so that coarse rows of up to 16 entries, of 17-32 and of more than 32 come out
+  // (the 4-vector and 8-vector rank sorts and the insertion sort): all equal to the reference.
+  const pamg::index_t n = 120000;
+  const pamg::CsrMatrix a = scattered_matrix(n, 11, 12);
+  pamg::Aggregates agg;
+  agg.aggregate.assign(n, -1);
+  for (pamg::index_t i = 0, size = 1; i < n; i += size, size = size % 3 + 1) {
+    for (pamg::index_t k = i; k < std::min(n, i + size); ++k) agg.aggregate[k] = agg.count;
+    ++agg.count;
+  }
+  const pamg::CsrMatrix ref = reference(a, agg);
+  int lengths[3] = {0, 0, 0};  // rows of <= 16, 17-32, > 32 entries
+  for (pamg::index_t ic = 0; ic < agg.count; ++ic) {
+    const auto len = ref.row_ptr[ic + 1] - ref.row_ptr[ic];
+    ++lengths[len <= 16 ? 0 : len <= 32 ? 1 : 2];
+  }
+  EXPECT_GT(lengths[0], 1000);
+  EXPECT_GT(lengths[1], 1000);
+  EXPECT_GT(lengths[2], 1000);
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    omp_set_num_threads(threads);
+    const pamg::CsrMatrix c = pamg::galerkin(a.view(), agg);
+    EXPECT_EQ(c.row_ptr, ref.row_ptr);
+    EXPECT_EQ(c.col, ref.col);
+    EXPECT_EQ(c.val, ref.val);
+  }
+  omp_set_num_threads(saved);
+}
+
 }  // namespace
