@@ -49,9 +49,8 @@ inline void insertion_sort(index_t* sc, double* sv, offset_t n) {
 // into out_col/out_val: each entry's place is the number of smaller columns, counted four at a
 // time without branches. sc must have room for 4 Vectors entries (the tail is overwritten). The
 // insertion sort's loop exits are mispredicted on particle matrices (the seed's fine -> pairs
-// product: 1.4 of a coarse row's 10.7 entries move, 4.2 places in all; without any sort the
-// product took 13 % less); this sort recovers a part of it (log, "Session 12: the Galerkin
-// kernel").
+// product: 1.4 of a coarse row's 10.7 entries move, 4.2 places in all); this sort has no
+// branch on the data (log, "Session 12: the Galerkin kernel", for the times).
 template <int Vectors>
 inline void rank_sort(index_t* sc, const double* sv, offset_t n, index_t* out_col,
                       double* out_val) {
@@ -74,9 +73,9 @@ inline void rank_sort(index_t* sc, const double* sv, offset_t n, index_t* out_co
 
 // Sorts the scratch row (n entries, room for n + kSortPad) by column; returns where the sorted
 // row is: (sc, sv) itself or (oc, ov), which hold kRankSortMax entries. Rank sort on the rows of
-// particle matrices (Ranks, as build_rows' Selects: use_selects). On grid stencils the rows are
-// short and nearly sorted, the insertion sort's branches are learnt, and the rank sort was
-// slower (2D 5-point, 10^6 rows, fine -> pairs: 0.021 s CPU against 0.026 s).
+// particle matrices only (Ranks, as build_rows' Selects: use_selects): on grid stencils the
+// rows are short and nearly sorted and the insertion sort's branches are learnt (the rank sort
+// was not faster there in a first, not clean, comparison; not measured further).
 constexpr offset_t kRankSortMax = 32, kSortPad = 32;
 constexpr index_t kPrefetchRows = 16;  // build_rows' prefetch distance, in coarse rows
 template <bool Ranks>
@@ -132,9 +131,10 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
     // The fine rows of the coarse row kPrefetchRows ahead: its first member's rows follow the
     // last ones, but its partner is anywhere up to a grid line or two away, and its entries
     // came from memory. Their first cache lines of columns and values (24 entries; most rows
-    // of particle matrices, every row of a stencil): on the seed's fine -> pairs product
-    // 0.085 -> 0.082 s CPU with the rank sort (2D 5-point 0.027 -> 0.023 with both; MPS 3D,
-    // 118 entries a row, unchanged; log, "Session 12: the Galerkin kernel").
+    // of particle matrices, every row of a stencil). The seed's products, CMake builds in
+    // alternating processes, best of 15 calls (log, "Session 12: the Galerkin kernel"): fine ->
+    // pairs 0.097-0.099 s CPU (main), 0.082-0.089 (rank sort), 0.075-0.078 (and this); pairs ->
+    // quads 0.042-0.043, 0.039-0.041, 0.032-0.034. 2D 5-point: unchanged.
     if (ic + kPrefetchRows < end)
       for (index_t m = first[ic + kPrefetchRows]; m < first[ic + kPrefetchRows + 1]; ++m) {
         const offset_t k0 = row_ptr[member[m]];
