@@ -6,14 +6,15 @@
 #           auto (the default since) against BoomerAMG/BiCGSTAB (goal >= 2x at 1 thread)
 #   suite   pamg-bench suite: PA-AMG (BiCGSTAB and auto) against the faster BoomerAMG mode
 #           (BiCGSTAB or PCG), geometric mean >= 1.5x, no family below 0.8x
-#   setup   pamg-bench setup-profile on the seed's matrix: setup in fine SpMV-equivalents (<= 15)
+#   setup   pamg-bench setup-profile on the seed's matrix: setup in fine SpMV-equivalents (<= 15),
+#           under BiCGSTAB (plain pairing) and under the default auto (quality pairing, matrix handed over)
 #           and the 2-thread setup speed-up (>= 1.6x)
 #   dam     pamg-bench dam-break-scaling, PA-AMG with ppe.reuse off and on: us per
 #           particle-step and the setup share of the PPE (goal: halved by the reuse)
 # Every solve is judged on the true residual ||b - A x|| / ||b|| recomputed from the returned x
 # (pamg-solve's relative_residual, the suite's relative_residual, the dam break's PPE reports).
 # Writes under --out: issue12_seed.csv, issue12_suite_t{1,2}.csv, issue12_setup_t{1,2}.csv,
-# issue12_dam_break_t{1,2}.csv, and the summary issue12_goals.csv (scripts/issue12_goals.py).
+# issue12_setup_auto_t{1,2}.csv, issue12_dam_break_t{1,2}.csv, and the summary issue12_goals.csv (scripts/issue12_goals.py).
 # The seed's matrix is generated once into /tmp (or $SEED_MATRIX) and reused by later runs.
 # The full size takes long (10^6 rows, 12 suite families at 10^5): run it on a quiet machine.
 #
@@ -163,6 +164,12 @@ for t in 1 2; do
   run_driver "$csv" with_threads "$t" "$bench" setup-profile --matrix "$seed_matrix" \
     --matrix-name mps2d-seed --problems '' --threads "$t" --repeats "$rounds" --commit "$commit" \
     --csv "$csv"
+  # 3b. The same under the library default (auto: quality pairing), the matrix handed over as
+  #     pamg-solve hands it (no copy phase).
+  csv="$out/issue12_setup_auto_t$t.csv"
+  run_driver "$csv" with_threads "$t" "$bench" setup-profile --matrix "$seed_matrix" \
+    --matrix-name mps2d-seed --problems '' --threads "$t" --repeats "$rounds" --commit "$commit" \
+    --solver auto --hand-over --csv "$csv"
   # 4. The dam break with a full setup every step against the reuse.
   csv="$out/issue12_dam_break_t$t.csv"
   run_driver "$csv" with_threads "$t" "$bench" dam-break-scaling --particles "$dam_n" \

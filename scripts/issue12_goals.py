@@ -129,21 +129,30 @@ def suite(s, d, n):
 
 
 def setup(s, d, n):
-    best = {}
-    for t in THREADS:
-        _, rows = read(os.path.join(d, f"issue12_setup_t{t}.csv"))
-        runs = [r for r in rows if r["phase"] == "setup" and int(r["threads"]) == t]
-        if not runs:
-            sys.exit(f"issue12_goals.py: issue12_setup_t{t}.csv has no setup row at {t} thread(s)")
-        fastest = min(runs, key=lambda r: float(r["seconds"]))
-        best[t] = float(fastest["seconds"])
-        eq = {"wall": float(fastest["spmv_equivalents"]),
-              "cpu": min(float(r["cpu_spmv_equivalents"]) for r in runs)}
-        for basis in ("cpu", "wall"):  # SpMV-equivalents are a ratio of like times: both clocks
-            s.add("setup_spmv_equivalents", t, n, basis, eq[basis], "<= 15",
-                  f"setup {best[t]:.4f} s wall, best of {len(runs)}; {fastest['iterations']} iterations")
-    s.add("setup_speedup_2_threads", 2, n, "wall", best[1] / best[2], ">= 1.6",
-          f"setup {best[1]:.4f} s at 1 thread / {best[2]:.4f} s at 2 (separate processes)")
+    # Two setups of the seed: BiCGSTAB's (plain pairing, the series measured since session 9,
+    # file issue12_setup_t{t}.csv) and the library default's, `auto` with the matrix handed over as
+    # pamg-solve does (quality pairing; issue12_setup_auto_t{t}.csv, since session 12). The second
+    # is optional so that older result directories still summarise.
+    for suffix, tag in (("", ""), ("_auto", "_auto")):
+        best = {}
+        for t in THREADS:
+            path = os.path.join(d, f"issue12_setup{suffix}_t{t}.csv")
+            if suffix and not os.path.exists(path):
+                break
+            _, rows = read(path)
+            runs = [r for r in rows if r["phase"] == "setup" and int(r["threads"]) == t]
+            if not runs:
+                sys.exit(f"issue12_goals.py: {os.path.basename(path)} has no setup row at {t} thread(s)")
+            fastest = min(runs, key=lambda r: float(r["seconds"]))
+            best[t] = float(fastest["seconds"])
+            eq = {"wall": float(fastest["spmv_equivalents"]),
+                  "cpu": min(float(r["cpu_spmv_equivalents"]) for r in runs)}
+            for basis in ("cpu", "wall"):  # SpMV-equivalents are a ratio of like times: both clocks
+                s.add(f"setup_spmv_equivalents{tag}", t, n, basis, eq[basis], "<= 15",
+                      f"setup {best[t]:.4f} s wall, best of {len(runs)}; {fastest['iterations']} iterations")
+        if len(best) == len(THREADS):
+            s.add(f"setup_speedup_2_threads{tag}", 2, n, "wall", best[1] / best[2], ">= 1.6",
+                  f"setup {best[1]:.4f} s at 1 thread / {best[2]:.4f} s at 2 (separate processes)")
 
 
 def dam(s, d, n):
