@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -62,6 +63,12 @@ struct Options {
 
 // Input problems found here rather than in the library: main() prints them as one line.
 [[noreturn]] void fail(const std::string& what) { throw pamg::Error(what); }
+
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 std::string join(const std::vector<std::string>& names) {
   std::string s;
@@ -143,9 +150,12 @@ int run(const Options& o) {
 
   std::vector<double> x(b.size(), 0.0);
   pamg::SolveReport report;
+  double solve_cpu = 0.0;  // process CPU of the solve, all threads (steadier than wall at load)
   try {
     backend->setup(std::move(a));  // the backend keeps it (or its hierarchy a copy): one less
+    const double cpu0 = process_cpu_seconds();
     report = backend->solve(b, x);
+    solve_cpu = process_cpu_seconds() - cpu0;
   } catch (const pamg::Error& e) {
     fail(o.matrix + ": " + e.what());  // validation messages name the row, not the file
   }
@@ -171,6 +181,7 @@ int run(const Options& o) {
         {"setup_seconds", report.setup_seconds},
         {"setup_cpu_seconds", report.setup_cpu_seconds},  // process CPU, all threads
         {"solve_seconds", report.solve_seconds},
+        {"solve_cpu_seconds", solve_cpu},  // process CPU, all threads
         {"iterations", report.iterations},
         {"relative_residual", rel},  // NaN prints as null
         {"tolerance", o.tol},
