@@ -109,7 +109,9 @@ class PamgBackend final : public Backend {
     report.setup_cpu_seconds = setup_cpu_seconds_;
     report.setup_reused = reused_;
     report.hierarchy = solver_->hierarchy_info();
-    report.relative_residual = detail::recomputed_relative_residual(a, b, x);
+    // report.relative_residual is already ||b - A x|| / ||b|| recomputed from the returned x on
+    // the caller's matrix (krylov_solve, or the equilibrated solve's true residual): a second
+    // pass over A (and an 8 MB vector at 10^6 rows) would only repeat it.
     // The yardstick of the reuse: the first solve after a full setup.
     if (!reused_ && baseline_iterations_ < 0) baseline_iterations_ = report.iterations;
     if (reused_ && report.iterations > params_.reuse.rebuild_ratio * baseline_iterations_)

@@ -98,7 +98,12 @@ void krylov_solve(const CsrView& a, Preconditioner& m, std::span<const double> b
     copy(x, saved);
     x0 = saved;
   }
-  residual(a, b, x, r);
+  // b - A x, which the method starts from (krylov_methods.hpp); b itself for a zero guess
+  // (bitwise: each row's sum of products with zeros is zero), without a pass over A.
+  if (zero_guess)
+    copy(b, r);
+  else
+    residual(a, b, x, r);
   const double initial_residual = norm2(r) / norm_b;
   // The recursive residual of a Krylov method can drift from the true one; a solve that
   // claims convergence is checked against b - A x and restarted from there while a restart
@@ -115,7 +120,7 @@ void krylov_solve(const CsrView& a, Preconditioner& m, std::span<const double> b
       case KrylovMethod::fcg: detail::fcg(a, m, b, x, mon, ws); break;
       case KrylovMethod::gcr: detail::gcr(a, m, b, x, p.restart, mon, ws); break;
     }
-    residual(a, b, x, r);
+    residual(a, b, x, r);  // also the next attempt's starting residual
     report.relative_residual = norm2(r) / norm_b;
     if (report.reason != StopReason::converged) break;
     if (report.relative_residual <= p.tolerance) break;

@@ -34,7 +34,6 @@ void bicgstab(const CsrView& a, Preconditioner& m, std::span<const double> b, st
              z = ws.vector(kMethod + 4, n), t = ws.vector(kMethod + 5, n);
   fill(p, 0.0);  // the first direction reads p and v (beta (p - omega v)); the rest is written first
   fill(v, 0.0);
-  residual(a, b, x, r);
   copy(r, rhat);
   if (mon.record(norm2(r))) return;
   double rho_old = 1, alpha = 1, omega = 1;

@@ -38,7 +38,6 @@ void cg(const CsrView& a, Preconditioner& m, std::span<const double> b, std::spa
   const std::size_t n = b.size();
   const Span r = ws.vector(kResidual, n), z = ws.vector(kMethod, n), p = ws.vector(kMethod + 1, n),
              q = ws.vector(kMethod + 2, n);
-  residual(a, b, x, r);
   if (mon.record(norm2(r))) return;
   m.apply(r, z);
   copy(z, p);
@@ -71,7 +70,6 @@ void fcg(const CsrView& a, Preconditioner& m, std::span<const double> b, std::sp
   const std::size_t n = b.size();
   const Span r = ws.vector(kResidual, n), z = ws.vector(kMethod, n), p = ws.vector(kMethod + 1, n),
              q = ws.vector(kMethod + 2, n), az = ws.vector(kMethod + 3, n);
-  residual(a, b, x, r);
   if (mon.record(norm2(r))) return;
   m.apply(r, p);
   spmv(a, p, q);

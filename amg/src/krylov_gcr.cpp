@@ -19,7 +19,6 @@ void gcr(const CsrView& a, Preconditioner& m, std::span<const double> b, std::sp
   const Span r = ws.vector(kResidual, n);
   std::vector<Span> zs, qs;  // direction j in workspace vectors kMethod + 2j and kMethod + 2j + 1
   std::vector<double> qq;
-  residual(a, b, x, r);
   if (mon.record(norm2(r))) return;
   for (;;) {
     for (int j = 0; j < restart; ++j) {

@@ -13,9 +13,10 @@
 
 namespace pamg::detail {
 
-// The workspace's vectors: kResidual is the residual of krylov_solve and of the method (the
-// method recomputes it from x first), kInitial the saved initial guess, the method's own from
-// kMethod on.
+// The workspace's vectors: kResidual is the residual of krylov_solve and of the method: it
+// holds b - A x for the x given when the method is called (krylov_solve computes it there for
+// its own checks, so the method does not compute it again: one fine SpMV less per solve and
+// per restart), kInitial the saved initial guess, the method's own from kMethod on.
 inline constexpr std::size_t kResidual = 0, kInitial = 1, kMethod = 2;
 
 // Right-preconditioned BiCGSTAB (van der Vorst 1992) with the Sleijpen-van der Vorst omega.
