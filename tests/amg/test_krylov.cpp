@@ -41,6 +41,35 @@ TEST(Krylov, EveryMethodSolvesPoissonUnpreconditioned) {
   }
 }
 
+TEST(Krylov, EveryMethodStartsFromTheResidualOfANonzeroGuess) {
+  // krylov_solve hands the method b - A x0 in the workspace (the method does not recompute it):
+  // the history starts at ||b - A x0|| / ||b||, not at 1 (what starting from b would give), and
+  // the solve converges to the same tolerance on the recomputed residual.
+  const pamg::CsrMatrix a = pamg::gallery::poisson2d(30, 30);
+  const std::vector<double> b(a.rows, 1.0);
+  std::vector<double> x0(a.rows), r(a.rows);
+  for (pamg::index_t i = 0; i < a.rows; ++i) x0[i] = 20.0 + std::sin(0.37 * i);
+  pamg::residual(a.view(), b, x0, r);
+  const double start = pamg::norm2(r) / pamg::norm2(b);
+  ASSERT_GT(start, 2.0);
+  for (auto m : {pamg::KrylovMethod::bicgstab, pamg::KrylovMethod::cg, pamg::KrylovMethod::fcg,
+                 pamg::KrylovMethod::gcr}) {
+    std::vector<double> x = x0;
+    pamg::KrylovParams p;
+    p.method = m;
+    p.max_iterations = 2000;
+    p.stagnation_window = 1000;
+    pamg::IdentityPreconditioner id;
+    pamg::SolveReport rep;
+    pamg::krylov_solve(a.view(), id, b, x, p, rep);
+    EXPECT_TRUE(rep.converged) << pamg::to_string(m) << ": " << rep.summary();
+    ASSERT_FALSE(rep.residual_history.empty());
+    EXPECT_DOUBLE_EQ(rep.residual_history.front(), start) << pamg::to_string(m);
+    pamg::residual(a.view(), b, x, r);
+    EXPECT_LE(pamg::norm2(r) / pamg::norm2(b), 1e-8) << pamg::to_string(m);
+  }
+}
+
 TEST(Krylov, CgIterationsMatchTheConditionNumberBound) {
   // CG on the 1D-like 2D Laplacian: iterations grow like sqrt(kappa) ~ n_x.
   std::vector<double> x;
