@@ -53,7 +53,8 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
                       parts.blocks[k].block_rows == br && !parts.blocks[k].has_lines() &&
                       static_cast<index_t>(parts.blocks[k].blocks.size()) == (rows + br - 1) / br;
     blocks_.push_back(kept ? std::move(parts.blocks[k]) : color_blocks(h.level(k).a.view(), br));
-    if (p.line_smoother.value_or(false))
+    const bool no_lines = k < static_cast<int>(parts.lines_absent.size()) && parts.lines_absent[k];
+    if (p.line_smoother.value_or(false) && !no_lines)  // no_lines: decided (KCycleParts)
       find_lines(h.level(k).a.view(), blocks_.back(), 0.5, !h.level(k).val32.empty());
     if (k + 1 < levels) {
       const std::size_t nc = h.level(k + 1).a.rows;
@@ -112,6 +113,10 @@ KCycleParts KCycle::release_parts() {
   parts.upper = std::move(upper_);
   parts.upper_built.assign(parts.upper.size(), 0);
   parts.first_ranges = std::move(first_ranges_);  // storage: rewritten before it is taken back
+  parts.lines_absent.assign(parts.blocks.size(), 0);
+  if (p_.line_smoother.value_or(false))
+    for (std::size_t k = 0; k < parts.blocks.size(); ++k)
+      parts.lines_absent[k] = !parts.blocks[k].has_lines();
   return parts;
 }
 

@@ -58,6 +58,12 @@ struct KCycleParts {
   // level k as it is now, from the same values pass: the cycle's construction then does not
   // read the level again for them (17 % of a dam-break remap, docs/solver.md, session 11).
   std::vector<detail::HugeVector<std::uint32_t>> first_ranges;
+  // Per level: the line smoother was on and level k had no lines (find_lines kept none, or
+  // the cycle before inherited that). The next cycle keeps the decision, as the remap keeps
+  // the aggregates, instead of searching again: on the dam break's MPS rows the search never
+  // keeps a line and was 92 % of the cycle's construction after a remap, a third of the remap
+  // (docs/solver.md, session 12). A full setup decides afresh.
+  std::vector<char> lines_absent;
 };
 
 // rc = -(P^T U) x: the restricted b - A x after the forward sweep from zero that produced x.

@@ -88,7 +88,8 @@ class KCycle final : public Preconditioner {
   // change (refresh, remap) needs a new cycle, as pamg::Solver does.
   KCycle(Hierarchy& h, const CycleParams& p);
   // The same with the parts a remap kept or built (cycle_kernels.hpp): a level whose blocks are
-  // kept is not coloured again, a level whose restricted upper part was built takes it as it is.
+  // kept is not coloured again, a level whose restricted upper part was built takes it as it is,
+  // a level the last cycle had no lines on is not searched for lines (KCycleParts::lines_absent).
   KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts);
   // The colouring and the restricted upper parts' storage, for the next remap; the cycle is
   // then unusable (Solver::remap replaces it).
