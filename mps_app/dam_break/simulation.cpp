@@ -109,6 +109,10 @@ void Simulation::restore(const Snapshot& s) {
 }
 
 Params Simulation::backend_params() const {
+  // The library's default method (auto: FCG, quality pairing, line smoother decided per level),
+  // measured as the app's choice with reuse in session 12 (docs/dam-break.md, "Reuse between
+  // steps"): PPE CPU per step within noise of FCG with plain or quality pairing and 0.87-0.93x
+  // PA-AMG/BiCGSTAB's at 5 000 and 2e4 fluid particles, 1 thread.
   Params p;
   p.krylov.tolerance = scene_.tolerance;
   p.krylov.max_iterations = scene_.max_iterations;
