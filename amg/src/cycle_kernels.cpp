@@ -69,14 +69,44 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
   // the entries on the seed's matrix, but needs a search per entry and built 1.4x slower.
   // Written before read (the count of every row): not initialised.
   detail::HugeBuffer<offset_t> start(static_cast<std::size_t>(n));
+  // A row is "plain" when its columns are sorted, all in its own block and its diagonal is there
+  // once: then its later entries are exactly those after the diagonal, its first-sweep range is
+  // the entries before it, and the copy pass copies one run (kPlainNone: not plain, the general
+  // loops). Most rows of a particle matrix are (blocks of 16384 rows): the tests per entry are
+  // branch-free, where the general loops' branch on j > i missed about twice a row.
+  constexpr std::uint32_t kPlainNone = ~std::uint32_t{0};
+  detail::HugeBuffer<std::uint32_t> diag_at(static_cast<std::size_t>(n));
+  const index_t br = order.block_rows();
 #pragma omp parallel for schedule(static) if (parallel)
   for (index_t i = 0; i < n; ++i) {
+    const index_t lo = i / br * br;
+    const offset_t b = rp[i], e = rp[i + 1];
+    bool plain = true;
+    index_t prev = lo - 1;  // below every column in the block
+    offset_t d = b, diagonals = 0;
+    for (offset_t k = b; k < e; ++k) {
+      const index_t j = col[k];
+      plain &= j > prev && static_cast<std::uint64_t>(j - lo) < static_cast<std::uint64_t>(br);
+      prev = j;
+      diagonals += j == i;
+      d = j == i ? k : d;
+    }
+    if (plain && diagonals == 1) {
+      diag_at[i] = static_cast<std::uint32_t>(d - b);
+      start[i] = (e - d - 1) + (single && a.val[d] != static_cast<double>(val32[d]) ? 1 : 0);
+      if (ranges != nullptr) {
+        ranges[2 * static_cast<std::size_t>(i)] = 0;
+        ranges[2 * static_cast<std::size_t>(i) + 1] = static_cast<std::uint32_t>(d - b);
+      }
+      continue;
+    }
+    diag_at[i] = kPlainNone;
     // Values read only at the diagonal: the count is a pass over the columns alone (reading
     // both value arrays at every entry made this pass as slow as the copy).
     // The first sweep's range (first_sweep_ranges) from the same test, when asked for.
     offset_t count = 0;
-    detail::FirstRange range(rp[i]);
-    for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
+    detail::FirstRange range(b);
+    for (offset_t k = b; k < e; ++k) {
       const index_t j = col[k];
       if (j == i) {
         count += single && a.val[k] != static_cast<double>(val32[k]) ? 1 : 0;
@@ -113,6 +143,23 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
   for (index_t i = 0; i < n; ++i) {
     if (!member[i]) continue;
     offset_t e = start[i];
+    if (diag_at[i] != kPlainNone) {  // the rounding of the diagonal, then the run after it
+      const offset_t d = rp[i] + diag_at[i];
+      if (const double r = diagonal_rounding(i, d); r != 0) {
+        out_col[e] = i;
+        out_val32[e++] = static_cast<float>(r);
+      }
+      const offset_t run = rp[i + 1] - d - 1;
+      std::copy_n(col + d + 1, run, out_col + e);
+      if (single) {
+        const float* v = val32.data() + d + 1;
+        for (offset_t q = 0; q < run; ++q) out_val32[e + q] = -v[q];
+      } else {
+        const double* v = a.val.data() + d + 1;
+        for (offset_t q = 0; q < run; ++q) out_val[e + q] = -v[q];
+      }
+      continue;
+    }
     for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
       if (col[k] == i) {  // never later than itself; kept only for its rounding
         if (const double d = diagonal_rounding(i, k); d != 0) {

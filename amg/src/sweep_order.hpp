@@ -17,6 +17,7 @@ class SweepOrder {
     for (std::size_t q = 0; q < sb.blocks.size(); ++q)
       rank_[sb.blocks[q]] = static_cast<index_t>(q);
   }
+  index_t block_rows() const { return br_; }
   // Column j is relaxed after row i: later in i's block, or in a block later in the sweep.
   // Most columns lie in the row's own block, tested first without a division.
   bool later(index_t i, index_t j) const {

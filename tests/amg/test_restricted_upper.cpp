@@ -1,0 +1,120 @@
+// restricted_upper() entry for entry against a reference written from its definition: per
+// aggregate, its members' rows in member order, each row's entries in storage order, kept when
+// the column is relaxed after the row (then -a_ij) and at the diagonal when its float rounding
+// is not zero (then a_ii - a32_ii). Its row ranges against first_sweep_ranges(). The matrices
+// mix the rows the builder copies as one run (sorted, inside the row's block, one diagonal) with
+// rows it must test entry by entry: unsorted rows, rows reaching other blocks, exact diagonals.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "pamg/cycle_kernels.hpp"
+#include "pamg/kcycle.hpp"
+
+namespace {
+
+using pamg::index_t;
+using pamg::offset_t;
+
+// Banded random rows (columns within 9 of the row, some far), a dominant diagonal that is a
+// float exactly in every fifth row, and every seventh row stored unsorted.
+pamg::CsrMatrix mixed_csr(index_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> near(-9, 9), count(0, 7);
+  std::uniform_int_distribution<index_t> far(0, n - 1);
+  std::uniform_real_distribution<double> val(-1.0, 0.2);
+  pamg::CsrMatrix a;
+  a.rows = a.cols = n;
+  for (index_t i = 0; i < n; ++i) {
+    std::vector<std::pair<index_t, double>> row;
+    const int m = count(rng);
+    for (int e = 0; e < m; ++e) {
+      const index_t j = rng() % 6 == 0 ? far(rng) : std::clamp<index_t>(i + near(rng), 0, n - 1);
+      if (j == i || std::any_of(row.begin(), row.end(), [&](auto& p) { return p.first == j; }))
+        continue;
+      row.push_back({j, val(rng)});
+    }
+    row.push_back({i, i % 5 == 0 ? 8.0 : 8.0 + 0.01 * (i % 7) + 1e-9});
+    std::sort(row.begin(), row.end());
+    if (i % 7 == 3) std::reverse(row.begin(), row.end());
+    for (auto& [j, v] : row) {
+      a.col.push_back(j);
+      a.val.push_back(v);
+    }
+    a.row_ptr.push_back(static_cast<offset_t>(a.col.size()));
+  }
+  return a;
+}
+
+}  // namespace
+
+TEST(RestrictedUpper, EveryEntryIsTheDefinitions) {
+  int cases = 0, plain_rows = 0, other_rows = 0;
+  for (unsigned seed = 1; seed <= 3; ++seed)
+    for (int block_rows : {5, 64, 1 << 20}) {
+      const pamg::CsrMatrix a = mixed_csr(700 + 51 * seed, seed);
+      // Aggregates of 1-3 consecutive rows, every ninth row in none; members ascending.
+      std::vector<index_t> members_ptr{0}, members;
+      for (index_t i = 0; i < a.rows;) {
+        const index_t size = std::min<index_t>(1 + (i * 7 + seed) % 3, a.rows - i);
+        for (index_t m = i; m < i + size; ++m)
+          if (m % 9 != 4) members.push_back(m);
+        if (static_cast<index_t>(members.size()) > members_ptr.back())
+          members_ptr.push_back(static_cast<index_t>(members.size()));
+        i += size;
+      }
+      const pamg::SmootherBlocks sb = pamg::color_blocks(a.view(), block_rows);
+      std::vector<index_t> rank(sb.blocks.size());
+      for (std::size_t q = 0; q < sb.blocks.size(); ++q) rank[sb.blocks[q]] = static_cast<index_t>(q);
+      auto later = [&](index_t i, index_t j) {
+        return i / block_rows == j / block_rows ? j > i : rank[j / block_rows] > rank[i / block_rows];
+      };
+      const std::vector<float> val32(a.val.begin(), a.val.end());
+      for (bool single : {false, true}) {
+        std::vector<offset_t> ref_ptr{0};
+        std::vector<index_t> ref_col;
+        std::vector<double> ref_val;
+        for (std::size_t c = 0; c + 1 < members_ptr.size(); ++c) {
+          for (index_t m = members_ptr[c]; m < members_ptr[c + 1]; ++m) {
+            const index_t i = members[m];
+            bool sorted = true, inside = true;
+            for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) {
+              const index_t j = a.col[k];
+              if (k > a.row_ptr[i]) sorted &= j > a.col[k - 1];
+              inside &= j / block_rows == i / block_rows;
+              if (j == i) {
+                const double d = a.val[k] - static_cast<double>(val32[k]);
+                if (single && d != 0) {
+                  ref_col.push_back(i);
+                  ref_val.push_back(static_cast<float>(d));
+                }
+              } else if (later(i, j)) {
+                ref_col.push_back(j);
+                ref_val.push_back(single ? -static_cast<double>(val32[k]) : -a.val[k]);
+              }
+            }
+            (sorted && inside ? plain_rows : other_rows) += 1;
+          }
+          ref_ptr.push_back(static_cast<offset_t>(ref_col.size()));
+        }
+        pamg::detail::HugeVector<std::uint32_t> ranges(2 * static_cast<std::size_t>(a.rows));
+        const pamg::RestrictedUpper ru = pamg::restricted_upper(
+            a.view(), single ? std::span<const float>(val32) : std::span<const float>(), sb,
+            members_ptr, members, ranges);
+        ASSERT_EQ(std::vector<offset_t>(ru.row_ptr.begin(), ru.row_ptr.end()), ref_ptr);
+        EXPECT_EQ(std::vector<index_t>(ru.col.begin(), ru.col.end()), ref_col);
+        std::vector<double> got(ru.nnz());
+        for (offset_t e = 0; e < ru.nnz(); ++e) got[e] = single ? ru.val32[e] : ru.val[e];
+        EXPECT_EQ(got, ref_val) << "seed " << seed << " blocks " << block_rows;
+        EXPECT_EQ(ranges, pamg::first_sweep_ranges(a.view(), sb));
+        ++cases;
+      }
+    }
+  EXPECT_EQ(cases, 18);
+  // Not vacuous: both kinds of row occur often.
+  EXPECT_GT(plain_rows, 1000);
+  EXPECT_GT(other_rows, 1000);
+}
