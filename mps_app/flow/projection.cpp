@@ -19,6 +19,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+void check_stabilisation(double pressure_keep, double pressure_stabilisation) {
+  if (!(pressure_stabilisation >= 0.0 && pressure_stabilisation < 1e3))
+    throw Error("flow: pressure_stabilisation must be in [0, 1000) (l0^2 / mu), got " +
+                std::to_string(pressure_stabilisation));
+  if (!(pressure_keep >= 0.0 && pressure_keep <= 1.0))
+    throw Error("flow: pressure_keep must be in [0, 1], got " + std::to_string(pressure_keep));
+}
+
 }  // namespace
 
 template <int D>
@@ -30,11 +38,7 @@ FlowSolver<D>::FlowSolver(const pp::Walls<D>& walls, const FlowParams<D>& params
   if (!(params.spacing > 0.0)) throw Error("flow: spacing must be positive");
   if (!(params.dt > 0.0)) throw Error("flow: dt must be positive");
   if (!(params.rho > 0.0) || !(params.nu >= 0.0)) throw Error("flow: rho > 0 and nu >= 0 required");
-  if (!(params.pressure_stabilisation >= 0.0 && params.pressure_stabilisation < 1e3))
-    throw Error("flow: pressure_stabilisation must be in [0, 1000) (l0^2 / mu), got " +
-                std::to_string(params.pressure_stabilisation));
-  if (!(params.pressure_keep >= 0.0 && params.pressure_keep <= 1.0))
-    throw Error("flow: pressure_keep must be in [0, 1], got " + std::to_string(params.pressure_keep));
+  check_stabilisation(params.pressure_keep, params.pressure_stabilisation);
   mirrors_.set_line_of_sight(params.line_of_sight);
   reset_particles(std::move(x), std::move(u));
   if (!(params.density_relaxation >= 0.0 && params.density_relaxation <= 1.0))
@@ -45,6 +49,13 @@ FlowSolver<D>::FlowSolver(const pp::Walls<D>& walls, const FlowParams<D>& params
   sp.cycle.fixed_coefficients = params.fixed_cycle_coefficients;
   viscous_solver_ = make_backend(params.backend, sp);
   ppe_solver_ = make_backend(params.backend, sp);
+}
+
+template <int D>
+void FlowSolver<D>::set_stabilisation(double pressure_keep, double pressure_stabilisation) {
+  check_stabilisation(pressure_keep, pressure_stabilisation);
+  params_.pressure_keep = pressure_keep;
+  params_.pressure_stabilisation = pressure_stabilisation;
 }
 
 template <int D>

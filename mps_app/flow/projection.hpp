@@ -156,6 +156,10 @@ class FlowSolver {
   // The PPE rows the diagonal guard replaced in the last step (particle indices).
   const std::vector<index_t>& guarded() const { return guarded_; }
   const FlowParams<D>& params() const { return params_; }
+  // The kept pressure fraction and the stabilisation of the steps from now on (a continuation:
+  // converge with a strong damping, then weaken it from that state); checked as by the
+  // constructor (pamg::Error when out of range).
+  void set_stabilisation(double pressure_keep, double pressure_stabilisation);
 
   // Fluid particles fixed by the caller (inflow: prescribed velocity; they are moved by it and
   // are Dirichlet rows of the viscous solve); empty = none.

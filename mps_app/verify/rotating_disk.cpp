@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <span>
 
 #include "pamg/particles/neighbors.hpp"
 
+#include "flow/anderson.hpp"
 #include "flow/frozen.hpp"
 #include "flow/interior_stress.hpp"
 #include "flow/projection.hpp"
@@ -143,6 +145,18 @@ RotatingDiskResult run_rotating_disk(const RotatingDiskParams& p) {
   if (!(p.stabilisation >= 0.0 && p.stabilisation < 1e3))
     throw Error("verify rotating-disk: --stabilisation must be in [0, 1000) (l0^2 / mu), got " + std::to_string(p.stabilisation));
   if (!(p.dt_l0 >= 0.0)) throw Error("verify rotating-disk: --dt-l0 must be positive (0: --dt)");
+  if (p.anderson_depth < 0 || p.anderson_depth > 200)
+    throw Error("verify rotating-disk: --anderson (depth) must be in 1 to 200, got " + std::to_string(p.anderson_depth));
+  if (!(p.residual_tolerance >= 0.0 && p.residual_tolerance < 1.0))
+    throw Error("verify rotating-disk: --residual-tolerance must be in (0, 1), got " + std::to_string(p.residual_tolerance));
+  if ((p.anderson_depth > 0 || p.start_steps > 0) && (p.moving || !p.incremental))
+    throw Error("verify rotating-disk: --anderson and --start-steps need --incremental on the fixed layout");
+  if (p.start_steps < 0 || p.start_steps >= p.steps ||
+      (p.start_steps > 0) != (p.start_pressure_keep >= 0.0 || p.start_stabilisation >= 0.0))
+    throw Error("verify rotating-disk: --start-steps (below --steps) and --start-pressure-keep or "
+                "--start-stabilisation go together");
+  if (p.start_pressure_keep > 1.0 || p.start_stabilisation >= 1e3)
+    throw Error("verify rotating-disk: --start-pressure-keep must be in [0, 1] and --start-stabilisation in [0, 1000)");
   const auto t0 = std::chrono::steady_clock::now();
   const double l0 = kA / p.resolution, re = p.radius * l0, nu = kOmega * kA * kA / p.reynolds;
   const double r_out = p.outer * kA, r_shell = r_out + re + 0.5 * l0;
@@ -220,10 +234,26 @@ RotatingDiskResult run_rotating_disk(const RotatingDiskParams& p) {
   wo.spacing = l0;
   wo.density = kRho;
   wo.viscosity = nu;
+  // The fixed-point solve's norm (as the tank's): a velocity by Omega a, a pressure by mu Omega a / l0.
+  std::vector<double> weight(4 * x.size(), 1.0 / (kOmega * kA));
+  for (std::size_t i = 0; i < x.size(); ++i) weight[4 * i + 3] = l0 / (r.mu * kOmega * kA);
+  flow::AndersonParams ap;
+  ap.depth = std::max(1, p.anderson_depth);
+  auto anderson = std::make_unique<flow::Anderson>(weight.size(), ap, weight);
+  const bool continuation = p.start_steps > 0;
+  if (continuation)
+    solver.set_stabilisation(p.start_pressure_keep >= 0.0 ? p.start_pressure_keep : p.pressure_keep,
+                             p.start_stabilisation >= 0.0 ? p.start_stabilisation : p.stabilisation);
+  double residual0 = 0.0;
   for (int s = 0; s < p.steps; ++s) {
+    if (continuation && s == p.start_steps) {  // the run's own stabilisation from the state reached
+      solver.set_stabilisation(p.pressure_keep, p.stabilisation);
+      anderson = std::make_unique<flow::Anderson>(weight.size(), ap, weight);  // another map: no history
+    }
     // Frozen: the step of the tank's frozen-rotor evaluation (flow/frozen.hpp), particles put
     // back on the lattice; moving: particles moved, the polygons turned after the measurements.
     const std::vector<V3> before = solver.velocities();
+    const std::vector<double> state_before = p.moving ? std::vector<double>{} : flow::frozen_state<3>(solver);
     const auto info = p.moving ? solver.step() : flow::frozen_step<3>(solver, lattice, prescribed).step;
     r.mirrors = info.mirrors;
     ++r.steps;
@@ -283,6 +313,32 @@ RotatingDiskResult run_rotating_disk(const RotatingDiskParams& p) {
       if (bd.count && p.broadside) bd.measured /= bd.exact, bd.exact = 1.0, bd.rms = std::sqrt(bd.rms / bd.count);
       else if (bd.count) bd.measured /= bd.count, bd.exact /= bd.count, bd.rms = std::sqrt(bd.rms / bd.count);
     }
+    RotatingDiskStep h;
+    h.step = r.steps;
+    h.pressure_keep = solver.params().pressure_keep;
+    h.stabilisation = solver.params().pressure_stabilisation;
+    h.shell[0] = r.torque_shells[0] / r.torque_exact;
+    h.shell[1] = r.torque_shells[1] / r.torque_exact;
+    h.wall = r.torque_flow / r.torque_exact;
+    h.max_change = r.max_change;
+    h.growth = r.growth;
+    if (!p.moving) {
+      const std::vector<double> state = flow::frozen_state<3>(solver);
+      double res = 0.0;
+      for (std::size_t i = 0; i < state.size(); ++i) res += std::pow(weight[i] * (state[i] - state_before[i]), 2);
+      res = std::sqrt(res);
+      if (s == 0) residual0 = res > 0.0 ? res : 1.0;
+      h.residual = r.residual = res / residual0;
+      r.converged = p.residual_tolerance > 0.0 && r.residual < p.residual_tolerance;
+      if (p.anderson_depth > 0 && !r.converged && s + 1 < p.steps) {
+        // The next state from (s, step(s)); the last step's output stays the result.
+        flow::set_frozen_state<3>(solver, lattice, anderson->next(state_before, state));
+        r.anderson_restarts = anderson->restarts();
+        r.anderson_dropped = anderson->dropped();
+      }
+    }
+    r.history.push_back(h);
+    if (r.converged) break;
     if (p.moving) {
       std::vector<V3> xn = solver.positions(), un = solver.velocities();
       walls.advance(r.dt);

@@ -23,6 +23,7 @@
 //    polygons by Omega dt a step (as the tank does); otherwise the particles are put back on
 //    their lattice after every step (unsteady Stokes, no advection) and the polygons stay.
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -54,6 +55,13 @@ struct RotatingDiskParams {
   bool stabilisation_difference = false;  // FlowParams::stabilisation_difference
   double dt_l0 = 0.0;       // > 0: the time step in l0^2 / nu instead of dt (the tank's pseudo-time unit)
   bool hydrostatic_wall = false;  // the mirrors' pressure p_m = p_s (no viscous wall term)
+  // The march as a fixed-point solve (session 12, the stabilisation's error against its damping):
+  int anderson_depth = 0;          // > 0: Anderson acceleration of this depth (flow/anderson.hpp)
+  double residual_tolerance = 0.0;  // > 0: stop when the weighted |step(s) - s| fell below this
+                                   // fraction of the first step's (the tank's quasi_static rule)
+  int start_steps = 0;             // > 0: a continuation, the first start_steps steps with
+  double start_pressure_keep = -1.0;   // this theta (< 0: pressure_keep) and
+  double start_stabilisation = -1.0;   // this epsilon (< 0: stabilisation), then the run's values
   std::string backend = "pa-amg";
 };
 
@@ -63,6 +71,16 @@ struct RotatingDiskBand {
   double measured = 0.0;        // mean u_phi / (Omega r) of the particles in the band
   double exact = 0.0;           // mean of the exact f over the same particles
   double rms = 0.0;             // RMS of (u_phi - exact u_phi) / (Omega a)
+};
+
+// One step of the march (history_a<K>.csv): the torques over the exact one.
+struct RotatingDiskStep {
+  int step = 0;
+  double pressure_keep = 1.0, stabilisation = 0.0;  // the step's
+  double shell[2] = {0.0, 0.0};  // through R = 1.5 a, 2 a
+  double wall = 0.0;             // the wall fit
+  double max_change = 0.0, growth = 0.0;
+  double residual = 0.0;         // weighted |step(s) - s| over the first step's
 };
 
 struct RotatingDiskResult {
@@ -84,6 +102,10 @@ struct RotatingDiskResult {
   RotatingDiskBand bands[4];
   double seconds = 0.0;
   int steps = 0;
+  double residual = 0.0;               // the last step's (RotatingDiskStep::residual)
+  bool converged = false;              // residual_tolerance met
+  long anderson_restarts = 0, anderson_dropped = 0;
+  std::vector<RotatingDiskStep> history;
 };
 
 RotatingDiskResult run_rotating_disk(const RotatingDiskParams& p);

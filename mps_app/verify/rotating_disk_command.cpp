@@ -58,14 +58,23 @@ int run(const Options& o) {
       << r.field_error << ',' << r.max_change << ',' << r.inside;
     for (const auto& b : r.bands) f << ',' << b.measured << ',' << b.exact;
     f << ',' << r.seconds << ',' << p.pressure_keep << ',' << r.growth << '\n';
+    {  // the march step by step: the torques' approach to the fixed point, growth, residual
+      char name[64];
+      std::snprintf(name, sizeof name, "/history_a%g.csv", k);
+      std::ofstream h(o.out + name);
+      h << "step,pressure_keep,stabilisation,shell_1_5a,shell_2a,wall,max_change,growth,residual\n";
+      for (const auto& s : r.history)
+        h << s.step << ',' << s.pressure_keep << ',' << s.stabilisation << ',' << s.shell[0] << ',' << s.shell[1]
+          << ',' << s.wall << ',' << s.max_change << ',' << s.growth << ',' << s.residual << '\n';
+    }
     std::printf("a/l0 %.3g: %lld particles (%lld prescribed), torque / exact %.4f (pressure part %.3g, rim %.3g), "
                 "fit on the exact field %.4f; max u_phi/(Omega r) %.3f, field error %.4f Omega a, last change %.2e, "
                 "%lld inside the body, %.1f s\n",
                 k, r.particles, r.prescribed, r.torque_flow / r.torque_exact, r.torque_flow_pressure / r.torque_exact,
                 r.torque_rim / r.torque_exact, r.torque_fit_exact / r.torque_exact, r.max_ratio, r.field_error,
                 r.max_change, r.inside, r.seconds);
-    std::printf("    dt %.4g a^2/nu, %d steps, growth of the last change %.4f\n", r.dt * r.mu, r.steps,  // rho = a = 1
-                r.growth);
+    std::printf("    dt %.4g a^2/nu, %d steps, growth of the last change %.4f, residual %.3g%s\n", r.dt * r.mu,
+                r.steps, r.growth, r.residual, r.converged ? " (residual tolerance met)" : "");  // rho = a = 1
     std::printf("    exact pressure part %.3g; fit on the exact field: pressure part %.4f; torque through the "
                 "spheres R = 1.5 a, 2 a (interior fits) / exact: %.4f, %.4f (on the exact field %.4f, %.4f)\n",
                 r.torque_exact_pressure / r.torque_exact, r.torque_fit_exact_pressure / r.torque_exact,
@@ -85,7 +94,12 @@ int run(const Options& o) {
                           {"pressure_keep", p.pressure_keep}, {"consistent_increment", p.consistent_increment},
                           {"stabilisation", p.stabilisation}, {"stabilisation_interior", p.stabilisation_interior},
                           {"stabilisation_difference", p.stabilisation_difference},
-                          {"dt", r.dt}, {"steps", r.steps}, {"max_change", r.max_change}, {"growth", r.growth}};
+                          {"dt", r.dt}, {"steps", r.steps}, {"max_change", r.max_change}, {"growth", r.growth},
+                          {"anderson_depth", p.anderson_depth}, {"residual_tolerance", p.residual_tolerance},
+                          {"residual", r.residual}, {"converged", r.converged},
+                          {"anderson_restarts", r.anderson_restarts}, {"anderson_dropped", r.anderson_dropped},
+                          {"start_steps", p.start_steps}, {"start_pressure_keep", p.start_pressure_keep},
+                          {"start_stabilisation", p.start_stabilisation}};
     summary["runs"].push_back(row);
   }
   std::ofstream(o.out + "/summary.json") << summary.dump(2) << '\n';
@@ -115,6 +129,19 @@ void add_rotating_disk_command(CLI::App& verify) {
   c->add_flag("--stabilisation-difference", o->p.stabilisation_difference,
               "the stabilisation as epsilon (L - D G) p instead of epsilon L p");
   c->add_option("--dt-l0", o->p.dt_l0, "time step in l0^2 / nu (overrides --dt; the tank's unit)")->check(CLI::Range(1e-6, 1e6));
+  c->add_option("--anderson", o->p.anderson_depth,
+                 "Anderson acceleration of the frozen march, this depth (flow/anderson.hpp; needs --incremental)")
+      ->check(CLI::Range(1, 200));
+  c->add_option("--residual-tolerance", o->p.residual_tolerance,
+                 "stop when the weighted |step(s) - s| fell below this fraction of the first step's")
+      ->check(CLI::Range(1e-15, 0.999));
+  c->add_option("--start-steps", o->p.start_steps,
+                 "continuation: the first N steps with --start-pressure-keep / --start-stabilisation, then the run's values")
+      ->check(CLI::Range(1, 100000));
+  c->add_option("--start-pressure-keep", o->p.start_pressure_keep, "theta of the first --start-steps steps")
+      ->check(CLI::Range(0.0, 1.0));
+  c->add_option("--start-stabilisation", o->p.start_stabilisation, "epsilon of the first --start-steps steps (l0^2 / mu)")
+      ->check(CLI::Range(0.0, 999.0));
   c->add_flag("--hydrostatic-wall", o->p.hydrostatic_wall,
               "mirror pressures p_m = p_s (the flow solver's hydrostatic wall condition) instead of the viscous one");
   c->add_flag("--broadside", o->p.broadside, "the disk turning about a diameter (its faces push the liquid)");

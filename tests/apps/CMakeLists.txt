@@ -75,6 +75,13 @@ add_test(NAME apps.verify_rotating_disk_broadside_cli
   COMMAND pamg-mps verify rotating-disk --broadside --incremental --resolution 2 --steps 1 --out ${CMAKE_CURRENT_BINARY_DIR}/verify_rotating_disk_broadside)
 set_tests_properties(apps.verify_rotating_disk_broadside_cli PROPERTIES LABELS apps TIMEOUT 120
   PASS_REGULAR_EXPRESSION "torque / exact")
+# Session 12: the march accelerated, from a continuation (3 steps at theta 0.9, then 0.97).
+add_test(NAME apps.verify_rotating_disk_anderson_cli
+  COMMAND pamg-mps verify rotating-disk --broadside --incremental --pressure-keep 0.97 --start-pressure-keep 0.9
+          --start-steps 3 --anderson 5 --residual-tolerance 1e-3 --dt-l0 1.6 --resolution 2 --steps 8
+          --out ${CMAKE_CURRENT_BINARY_DIR}/verify_rotating_disk_anderson)
+set_tests_properties(apps.verify_rotating_disk_anderson_cli PROPERTIES LABELS apps TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "growth of the last change [0-9.]+, residual")
 add_test(NAME apps.verify_hydrostatic_cli
   COMMAND pamg-mps verify hydrostatic --resolution 8 --end-time 0.2 --no-plot
           --out ${CMAKE_CURRENT_BINARY_DIR}/verify_hydrostatic)

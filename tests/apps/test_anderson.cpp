@@ -218,3 +218,55 @@ TEST(Anderson, StabilisedStepKeepsCouetteAccuracy) {
   EXPECT_GT(largest[1], 1.0);
   EXPECT_LT(largest[2], 1.0);
 }
+
+// Session 12 (docs/tank.md): Anderson (depth 20, the tank's default) on the *stabilised* step of
+// the stirred box. With theta < 1 the step's spectrum is (almost) inside the unit circle, so the
+// accelerated march converges to the fixed point where the plain one creeps, and theta can be
+// taken much closer to 1 (a weaker stabilisation) at a bounded cost. The fixed point's swirl
+// mid-gap against theta says how far a weak stabilisation's fixed point is from the plain
+// march's plateau (theta = 1's own fixed point is away from it, the test above).
+TEST(Anderson, AcceleratedStabilisedStepOnTheStirredBox) {
+  struct Row {
+    double theta;
+    int steps;
+    double error, plain_error, swirl, plateau;
+  };
+  std::vector<Row> rows;
+  for (double theta : {0.9, 0.97, 0.99, 1.0}) {
+    StirredBox box(10, 1.6);
+    box.fp.pressure_keep = theta;
+    const auto [J, c] = jacobian(box);
+    const auto n = J.rows();
+    const Eigen::VectorXd fixed = (Eigen::MatrixXd::Identity(n, n) - J).partialPivLu().solve(c);
+    flow::AndersonParams ap;
+    ap.depth = 20;
+    flow::Anderson aa(static_cast<std::size_t>(n), ap);
+    std::vector<double> x(static_cast<std::size_t>(n), 0.0);
+    Eigen::VectorXd plain = Eigen::VectorXd::Zero(n);
+    Row r{theta, 0, 0.0, 0.0, frozen_cases::mid_gap_swirl(box, fixed), 0.0};
+    for (; r.steps < 400; ++r.steps) {
+      const Eigen::VectorXd g = J * Eigen::Map<const Eigen::VectorXd>(x.data(), n) + c;
+      plain = J * plain + c;
+      x = aa.next(x, std::vector<double>(g.data(), g.data() + g.size()));
+      r.error = (Eigen::Map<const Eigen::VectorXd>(x.data(), n) - fixed).norm() / fixed.norm();
+      if (r.error < 1e-8) break;
+    }
+    r.plain_error = (plain - fixed).norm() / fixed.norm();
+    Eigen::VectorXd plateau = Eigen::VectorXd::Zero(n);
+    for (int k = 0; k < 50; ++k) plateau = J * plateau + c;
+    r.plateau = frozen_cases::mid_gap_swirl(box, plateau);
+    std::printf("stirred box, pressure_keep %.2f: anderson (depth 20) |s - s*| / |s*| %.2e after %d steps, the "
+                "plain march %.2e after as many; mid-gap u_theta / U: fixed point %.4f, plain march at step 50 %.4f\n",
+                theta, r.error, r.steps + 1, r.plain_error, r.swirl, r.plateau);
+    rows.push_back(r);
+  }
+  for (int k = 0; k < 3; ++k) EXPECT_LT(rows[k].error, 1e-8) << rows[k].theta;
+  // theta = 1 (eigenvalues above 1): depth 20 needs many more steps, or does not get there.
+  EXPECT_GT(rows[3].steps, 2 * rows[2].steps);
+  // theta = 0.97 / 0.99: the plain march is still far off when the accelerated one has converged.
+  EXPECT_GT(rows[1].plain_error, 1e-4);
+  EXPECT_GT(rows[2].plain_error, 1e-3);
+  EXPECT_LT(rows[2].steps, 200);
+  // The weaker stabilisations' fixed points stay at the plain march's plateau (theta = 1's is 0.04 off).
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(rows[k].swirl, rows[0].plateau, 0.01) << rows[k].theta;
+}

@@ -193,3 +193,66 @@ TEST(VerifyRotatingDisk, BroadsideKeptPressureFractionLosesTorqueAtTheWall) {
   EXPECT_LT(shell[0], 0.9);
   EXPECT_LT(shell[1], shell[0] - 0.1);
 }
+
+// Session 12 (docs/tank.md): the frozen march as a fixed-point solve. A stabilised step (theta < 1)
+// has no eigenvalue at or above 1, so Anderson acceleration converges where the plain march
+// creeps (theta = 0.97: growth ~0.94), and a continuation (5 steps at theta = 0.9, then 0.97)
+// reaches the same fixed point as the direct solve. (That the accelerated limit is the plain
+// march's fixed point: Anderson.AcceleratedStabilisedStepOnTheStirredBox, and the tank at theta
+// 0.9, 50.26 either way.)
+TEST(VerifyRotatingDisk, AndersonConvergesTheWeaklyStabilisedBroadsideMarch) {
+  pv::RotatingDiskParams p;
+  p.broadside = true;
+  p.resolution = 2.0;
+  p.incremental = true;
+  p.dt_l0 = 1.6;
+  p.steps = 30;
+  p.pressure_keep = 0.97;
+  p.anderson_depth = 20;
+  p.residual_tolerance = 1e-5;
+  const auto fast = pv::run_rotating_disk(p);
+  p.anderson_depth = 0;
+  const auto plain = pv::run_rotating_disk(p);
+  p.anderson_depth = 20;
+  p.start_steps = 5;
+  p.start_pressure_keep = 0.9;
+  const auto cont = pv::run_rotating_disk(p);
+  std::printf("broadside a/l0 2, theta 0.97, 30 steps: Anderson residual %.2e in %d steps (R = 2a %.4f), plain "
+              "%.2e (%.4f, growth %.3f); continuation from 0.9: %.2e in %d steps (%.4f)\n",
+              fast.residual, fast.steps, fast.torque_shells[1] / fast.torque_exact, plain.residual,
+              plain.torque_shells[1] / plain.torque_exact, plain.growth, cont.residual, cont.steps,
+              cont.torque_shells[1] / cont.torque_exact);
+  EXPECT_TRUE(fast.converged);
+  EXPECT_FALSE(plain.converged);
+  EXPECT_GT(plain.residual, 100 * fast.residual);
+  EXPECT_GT(plain.growth, 0.9);
+  EXPECT_TRUE(cont.converged);
+  EXPECT_NEAR(cont.torque_shells[1], fast.torque_shells[1], 1e-3 * fast.torque_exact);
+  ASSERT_EQ(cont.history.size(), static_cast<std::size_t>(cont.steps));
+  EXPECT_EQ(cont.history[4].pressure_keep, 0.9);
+  EXPECT_EQ(cont.history[5].pressure_keep, 0.97);
+}
+
+TEST(VerifyRotatingDisk, BadFixedPointParametersAreRefused) {
+  pv::RotatingDiskParams p;
+  p.broadside = true;
+  p.anderson_depth = 20;  // without --incremental
+  EXPECT_THROW(pv::run_rotating_disk(p), pamg::Error);
+  p.incremental = true;
+  p.anderson_depth = 300;
+  EXPECT_THROW(pv::run_rotating_disk(p), pamg::Error);
+  p.anderson_depth = 0;
+  p.residual_tolerance = 1.5;
+  EXPECT_THROW(pv::run_rotating_disk(p), pamg::Error);
+  p.residual_tolerance = 0.0;
+  p.start_steps = 3;  // without a start value
+  EXPECT_THROW(pv::run_rotating_disk(p), pamg::Error);
+  p.start_pressure_keep = 0.9;
+  p.start_steps = p.steps;  // not below --steps
+  EXPECT_THROW(pv::run_rotating_disk(p), pamg::Error);
+  p.start_steps = 0;  // a start value without start steps
+  EXPECT_THROW(pv::run_rotating_disk(p), pamg::Error);
+  p.start_steps = 2;
+  p.start_pressure_keep = 1.5;
+  EXPECT_THROW(pv::run_rotating_disk(p), pamg::Error);
+}
