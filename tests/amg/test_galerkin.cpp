@@ -143,4 +143,32 @@ TEST(Galerkin, EverySortOfACoarseRowAtOneAndTwoThreads) {
   omp_set_num_threads(saved);
 }
 
+
+TEST(Galerkin, LargeOutputTheSameAtOneTwoAndFourThreads) {
+  // Output arrays of many huge pages (about 3M coarse entries, 36 MB), aggregates of scattered
+  // rows and a few very large ones: at 2 and 4 threads the members are grouped in parallel
+  // (galerkin_members.cpp) and the back threads' rows copied into place in parallel, after
+  // their pages are populated; every call (the split differs from call to call) must give the
+  // 1-thread matrix bit for bit.
+  const pamg::index_t n = 300000, nc = 150000;
+  const pamg::CsrMatrix a = scattered_matrix(n, 21, 12);
+  pamg::Aggregates agg = scattered_aggregates(n, nc, 22);
+  for (pamg::index_t i = 0; i < n; i += 97) agg.aggregate[i] = i % 3;  // three big aggregates
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const pamg::CsrMatrix one = pamg::galerkin(a.view(), agg);
+  ASSERT_GT(one.nnz(), 2500000);
+  for (int threads : {2, 4}) {
+    SCOPED_TRACE(threads);
+    omp_set_num_threads(threads);
+    for (int repeat = 0; repeat < 3; ++repeat) {
+      const pamg::CsrMatrix c = pamg::galerkin(a.view(), agg);
+      EXPECT_EQ(c.row_ptr, one.row_ptr);
+      EXPECT_EQ(c.col, one.col);
+      EXPECT_EQ(c.val, one.val);
+    }
+  }
+  omp_set_num_threads(saved);
+}
+
 }  // namespace
