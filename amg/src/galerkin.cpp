@@ -9,7 +9,6 @@
 #include <emmintrin.h>
 #endif
 
-#include "galerkin_members.hpp"
 #include "large_arrays.hpp"
 #include "pamg/aggregation.hpp"
 #include "pamg/error.hpp"
@@ -18,10 +17,6 @@
 
 #ifdef _OPENMP
 #include <omp.h>
-#endif
-
-#if defined(__linux__)
-#include <sys/mman.h>
 #endif
 
 namespace pamg {
@@ -116,8 +111,8 @@ inline std::pair<const index_t*, const double*> sort_row(index_t* sc, double* sv
 // selects). On grid stencils the branch is learnt, and the selects' extra stores cost more
 // (2D 5-point: 0.024 s against 0.033 s; 3D 7-point 0.030 against 0.038): see use_selects.
 template <bool Selects, class ColArray, class ValArray>
-void build_rows(const CsrView& a, const Aggregates& agg, const index_t* first,
-                const index_t* member, index_t begin, index_t end,
+void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index_t>& ptr,
+                const std::vector<index_t>& members, index_t begin, index_t end,
                 std::vector<offset_t>& where_array, ColArray& col, ValArray& val, offset_t* len) {
   // Raw pointers: through the references, the compiler reloaded every array's address after
   // each push_back (it may allocate), 20 % slower at 1 thread than the former local arrays.
@@ -125,6 +120,8 @@ void build_rows(const CsrView& a, const Aggregates& agg, const index_t* first,
   const index_t* fine_col = a.col.data();
   const double* fine_val = a.val.data();
   const index_t* aggregate = agg.aggregate.data();
+  const index_t* first = ptr.data();
+  const index_t* member = members.data();
   offset_t* where = where_array.data();
   thread_local std::vector<index_t> scratch_col;
   thread_local std::vector<double> scratch_val;
@@ -200,10 +197,11 @@ bool use_selects(const CsrView& a) { return a.nnz() >= 10 * static_cast<offset_t
 
 template <class ColArray, class ValArray>
 void build_rows_any(bool selects, const CsrView& a, const Aggregates& agg,
-                    const index_t* first, const index_t* member, index_t begin, index_t end, std::vector<offset_t>& where, ColArray& col,
+                    const std::vector<index_t>& ptr, const std::vector<index_t>& members,
+                    index_t begin, index_t end, std::vector<offset_t>& where, ColArray& col,
                     ValArray& val, offset_t* len) {
-  if (selects) build_rows<true>(a, agg, first, member, begin, end, where, col, val, len);
-  else build_rows<false>(a, agg, first, member, begin, end, where, col, val, len);
+  if (selects) build_rows<true>(a, agg, ptr, members, begin, end, where, col, val, len);
+  else build_rows<false>(a, agg, ptr, members, begin, end, where, col, val, len);
 }
 
 // The marker array of the calling thread, n entries of -1. Kept between calls: a fresh 2-4 MB
@@ -243,21 +241,6 @@ void append(ThreadArray<T>& v, const T* p, std::size_t n) {
   v.append(p, n);
 }
 
-// Makes the pages of [p, p + bytes) present and writable, their contents kept
-// (MADV_POPULATE_WRITE, Linux 5.14): the kernel's zeroing of fresh pages, which the first write
-// would fault in, done now by the calling thread. Advice only: elsewhere, or refused, the pages
-// fault on first write as before.
-void populate(const void* p, std::size_t bytes) {
-#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
-  constexpr std::uintptr_t page = 4096;
-  const auto start = reinterpret_cast<std::uintptr_t>(p) & ~(page - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes + page - 1) & ~(page - 1);
-  if (bytes > 0) (void)madvise(reinterpret_cast<void*>(start), end - start, MADV_POPULATE_WRITE);
-#else
-  (void)p, (void)bytes;
-#endif
-}
-
 }  // namespace
 
 CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
@@ -266,34 +249,41 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
                 " rows for a matrix of " + std::to_string(a.rows));
   const index_t nc = agg.count;
   const bool selects = use_selects(a);
-  int nthreads = 1;
-#ifdef _OPENMP
-  if (nc > detail::kParallelRows) nthreads = omp_get_max_threads();
-#endif
-  // Members of each aggregate, so that coarse rows are built independently.
-  const detail::AggregateMembers groups = detail::group_members(agg, nthreads);
-  const index_t* first = groups.ptr.data();
-  const index_t* member = groups.members.data();
+  // Members of each aggregate (counting sort), so that coarse rows are built independently.
+  std::vector<index_t> ptr(static_cast<std::size_t>(nc) + 1, 0), members;
+  for (index_t c : agg.aggregate)
+    if (c >= 0) ++ptr[c + 1];
+  for (index_t c = 0; c < nc; ++c) ptr[c + 1] += ptr[c];
+  members.resize(ptr[nc]);
+  {
+    std::vector<index_t> next(ptr.begin(), ptr.end() - 1);
+    for (index_t i = 0; i < a.rows; ++i)
+      if (agg.aggregate[i] >= 0) members[next[agg.aggregate[i]]++] = i;
+  }
 
   CsrMatrix c;
   c.rows = c.cols = nc;
   c.row_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
   offset_t* len = c.row_ptr.data() + 1;
+  int nthreads = 1;
+#ifdef _OPENMP
+  if (nc > detail::kParallelRows) nthreads = omp_get_max_threads();
+#endif
   // The fine entries bound the coarse entries: arrays reserved at the fine nnz (address space,
   // advised for huge pages, touched only as filled) never move. Thread 0 builds straight into
   // the coarse matrix's.
   detail::reserve_large(c.col, static_cast<std::size_t>(a.nnz()));
   detail::reserve_large(c.val, c.col.capacity());
   if (nthreads == 1) {
-    build_rows_any(selects, a, agg, first, member, 0, nc, marker(nc), c.col, c.val, len);
+    build_rows_any(selects, a, agg, ptr, members, 0, nc, marker(nc), c.col, c.val, len);
     for (index_t ic = 0; ic < nc; ++ic) c.row_ptr[ic + 1] += c.row_ptr[ic];
     return c;
   }
   // Several threads: chunks of coarse rows, thread 0 taking them from the front into the coarse
   // matrix, the others from the back into their own arrays, until they meet; the back chunks
-  // are then copied into place. Not one fixed half per thread: on these shared 2-core machines
-  // one thread is often slowed by another process, and the region then took as long as its
-  // slower half (docs/solver.md).
+  // are then appended (a copy of the others' share only). Not one fixed half per thread: on
+  // these shared 2-core machines one thread is often slowed by another process, and the region
+  // then took as long as its slower half (docs/solver.md).
   const index_t nchunks = std::min<index_t>(nc, 16 * static_cast<index_t>(nthreads));
   auto chunk_begin = [&](index_t k) {
     return static_cast<index_t>(static_cast<long long>(nc) * k / nchunks);
@@ -306,25 +296,20 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
   index_t front_end = 0;
   std::vector<int> owner(static_cast<std::size_t>(nchunks));
   std::vector<std::size_t> start(static_cast<std::size_t>(nchunks));  // in the owner's arrays
-  std::vector<offset_t> chunk_at(static_cast<std::size_t>(nchunks) + 1);  // entries, then offsets
   std::vector<std::unique_ptr<ThreadArray<index_t>>> tcol(nthreads);
   std::vector<std::unique_ptr<ThreadArray<double>>> tval(nthreads);
 #pragma omp parallel num_threads(nthreads)
   {
-    int t = 0, team = 1;
+    int t = 0;
 #ifdef _OPENMP
     t = omp_get_thread_num();
-    team = omp_get_num_threads();
 #endif
     std::vector<offset_t>& where = marker(nc);
     if (t == 0) {
       index_t k = 0;
-      for (; k < nchunks && !taken[k].exchange(true); ++k) {
-        const std::size_t before = c.col.size();
-        build_rows_any(selects, a, agg, first, member, chunk_begin(k), chunk_begin(k + 1), where,
+      for (; k < nchunks && !taken[k].exchange(true); ++k)
+        build_rows_any(selects, a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), where,
                        c.col, c.val, len);
-        chunk_at[k + 1] = static_cast<offset_t>(c.col.size() - before);
-      }
       front_end = k;
     } else {
       tcol[t] = std::make_unique<ThreadArray<index_t>>(static_cast<std::size_t>(a.nnz()));
@@ -332,44 +317,19 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
       for (index_t k; (k = back.fetch_sub(1) - 1) >= 0 && !taken[k].exchange(true);) {
         owner[k] = t;
         start[k] = tcol[t]->size();
-        build_rows_any(selects, a, agg, first, member, chunk_begin(k), chunk_begin(k + 1), where,
+        build_rows_any(selects, a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), where,
                        *tcol[t], *tval[t], len);
-        chunk_at[k + 1] = static_cast<offset_t>(tcol[t]->size() - start[k]);
       }
     }
-#pragma omp barrier
-#pragma omp single
-    for (index_t k = 0; k < nchunks; ++k) chunk_at[k + 1] += chunk_at[k];
-    // The back chunks' place, [chunk_at[front_end], total), split evenly between the threads:
-    // each makes its part's pages present (their first touch, in parallel), one thread sizes the
-    // arrays (std::vector: a zero fill, but of present pages), then each copies its part in.
-    // Before, thread 0 alone copied them after the region, first touch included (log, "Session
-    // 12: the Galerkin product at 2 threads").
-    const offset_t back_at = chunk_at[front_end], total = chunk_at[nchunks];
-    const offset_t lo = back_at + (total - back_at) * t / team;
-    const offset_t hi = back_at + (total - back_at) * (t + 1) / team;
-    populate(c.col.data() + lo, static_cast<std::size_t>(hi - lo) * sizeof(index_t));
-    populate(c.val.data() + lo, static_cast<std::size_t>(hi - lo) * sizeof(double));
-#pragma omp barrier
-#pragma omp single
-    {
-      c.col.resize(static_cast<std::size_t>(total));
-      c.val.resize(static_cast<std::size_t>(total));
-    }
-    for (index_t k = front_end; k < nchunks; ++k) {
-      const offset_t from = std::max(lo, chunk_at[k]), to = std::min(hi, chunk_at[k + 1]);
-      if (from >= to) continue;
-      const std::size_t at = start[k] + static_cast<std::size_t>(from - chunk_at[k]);
-      const auto n = static_cast<std::size_t>(to - from);
-      std::copy_n(tcol[owner[k]]->data() + at, n, c.col.data() + from);
-      std::copy_n(tval[owner[k]]->data() + at, n, c.val.data() + from);
-    }
-    // Row offsets: each chunk's lengths summed from its offset, the chunks shared out.
-#pragma omp for schedule(static)
-    for (index_t k = 0; k < nchunks; ++k) {
-      offset_t at = chunk_at[k];
-      for (index_t ic = chunk_begin(k); ic < chunk_begin(k + 1); ++ic) c.row_ptr[ic + 1] = at += len[ic];
-    }
+  }
+  for (index_t ic = 0; ic < nc; ++ic) c.row_ptr[ic + 1] += c.row_ptr[ic];
+  for (index_t k = front_end; k < nchunks; ++k) {
+    const auto n =
+        static_cast<std::size_t>(c.row_ptr[chunk_begin(k + 1)] - c.row_ptr[chunk_begin(k)]);
+    const index_t* col = tcol[owner[k]]->data() + start[k];
+    const double* val = tval[owner[k]]->data() + start[k];
+    c.col.insert(c.col.end(), col, col + n);
+    c.val.insert(c.val.end(), val, val + n);
   }
   return c;
 }

@@ -146,10 +146,10 @@ TEST(Galerkin, EverySortOfACoarseRowAtOneAndTwoThreads) {
 
 TEST(Galerkin, LargeOutputTheSameAtOneTwoAndFourThreads) {
   // Output arrays of many huge pages (about 3M coarse entries, 36 MB), aggregates of scattered
-  // rows and a few very large ones: at 2 and 4 threads the members are grouped in parallel
-  // (galerkin_members.cpp) and the back threads' rows copied into place in parallel, after
-  // their pages are populated; every call (the split differs from call to call) must give the
-  // 1-thread matrix bit for bit.
+  // rows and three very large ones (members from every thread's share of the rows): at 2 and 4
+  // threads every call (the split of chunks differs from call to call) must give the 1-thread
+  // matrix bit for bit, whatever the product does in parallel (grouping the members, copying
+  // the back threads' rows into place; log, "Session 12: the Galerkin product at 2 threads").
   const pamg::index_t n = 300000, nc = 150000;
   const pamg::CsrMatrix a = scattered_matrix(n, 21, 12);
   pamg::Aggregates agg = scattered_aggregates(n, nc, 22);
