@@ -10,6 +10,7 @@
 #include "tank/balance.hpp"
 #include "tank/checkpoint.hpp"
 #include "pamg/error.hpp"
+#include "tank/quasi_static.hpp"
 #include "tank/run.hpp"
 
 namespace pamg::mps::tank {
@@ -46,6 +47,13 @@ int run_command(const Options& o) {
   if (o.quasi_static) scene.mode = "quasi_static";
   if (scene.quasi_static() && (o.checkpoint_every > 0 || !o.resume.empty()))
     throw Error("tank: the quasi-static evaluation takes no checkpoints (--checkpoint-every, --resume)");
+  if (scene.quasi_static()) {
+    // Its own clean stop (tank/quasi_static.hpp): the summary of the steps done, no checkpoint.
+    ro.checkpoints = nullptr;
+    ro.stop_on_signals = true;
+    const int sig = run_quasi_static(scene, ro);
+    return sig ? 128 + sig : 0;
+  }
   run(scene, ro);
   return ck->signal() ? 128 + ck->signal() : 0;
 }
@@ -80,7 +88,9 @@ void add_command(CLI::App& app) {
       "torque is steady; torque, power and Np = P / (rho N^3 D^5) against Np Re = Kp ~ 70.\n"
       "Writes torque.csv, summary.json, VTU frames and charts under --out.\n"
       "SIGINT/SIGTERM stop after the current step with a checkpoint (exit status 128 + signal);\n"
-      "--resume DIR continues a stopped or killed run from DIR/checkpoint.bin.");
+      "--resume DIR continues a stopped or killed run from DIR/checkpoint.bin. --quasi-static: the\n"
+      "signal ends it after the current step with summary.json (stop_reason \"interrupted: ...\"), no\n"
+      "checkpoint, the same exit status.");
   auto* scene_opt = sub->add_option("--scene", o->scene, "TOML scene file (default: the built-in defaults, as in scenes/tank.toml)")
       ->check(CLI::ExistingFile);
   auto* particles_opt = sub->add_option("--particles", o->particles, "Liquid particles (about; sets l0)")

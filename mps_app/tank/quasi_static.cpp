@@ -10,9 +10,11 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 
 #include "common/resources.hpp"
 #include "common/run_script.hpp"
+#include "common/stop_signals.hpp"
 #include "flow/anderson.hpp"
 #include "flow/frozen.hpp"
 #include "flow/memory.hpp"
@@ -20,6 +22,7 @@
 #include "pamg/particles/output.hpp"
 #include "tank/balance.hpp"
 #include "tank/control_torque.hpp"
+#include "tank/quasi_static_summary.hpp"
 #include "tank/stop_rule.hpp"
 
 namespace pamg::mps::tank {
@@ -35,22 +38,6 @@ pp::ParticleSet<3> particle_set(const TankState& st) {
     set.add(st.position[i], pp::Kind::fluid, st.velocity[i], st.pressure[i]);
   return set;
 }
-
-struct AngleResult {
-  double angle = 0.0;
-  long particles = 0;
-  int steps = 0;
-  bool steady = false;
-  ImpellerTorque impeller;
-  Torque tank;
-  std::vector<ControlTorque> control;
-  double seconds = 0.0;
-  double residual = 0.0;  // weighted |step(s) - s| of the last step over the first step's
-  double torque_change = 0.0;  // the drive torque's change over the last 10 steps (a fraction)
-  std::string stop_reason;     // tank/stop_rule.hpp
-  long restarts = 0, dropped = 0;  // Anderson's (flow/anderson.hpp)
-};
-
 
 // The closed tank's pressure constant is fixed at one particle. The moving run's (run.cpp: the
 // highest, nearest the wall) sits in the corner of wall and lid, where the frozen march grew a
@@ -69,33 +56,39 @@ std::vector<std::uint8_t> bulk_pressure_reference(const Scene& s, const std::vec
 }
 }  // namespace
 
-void run_quasi_static(const Scene& s, const RunOptions& o) {
+int run_quasi_static(const Scene& s, const RunOptions& o) {
+  // SIGINT / SIGTERM: the current step ends, then the summary of what was done (exit 128 + signal).
+  std::optional<StopSignals> signals;
+  if (o.stop_on_signals) signals.emplace();
   std::filesystem::create_directories(o.out);
   std::ofstream csv(o.out + "/torque.csv"), steps_csv(o.out + "/quasi_static.csv");
   if (!csv || !steps_csv) throw Error("tank: cannot write under '" + o.out + "'");
   csv.precision(10);
   steps_csv.precision(10);
   csv << "t,revolutions,torque,pressure,viscous,Np\n";
-  steps_csv << "angle_deg,step,torque,pressure,viscous,tank_torque,control_torque_1,control_torque_2,max_change,growth,turn,residual,dp_max\n";
+  steps_csv << "angle_deg,step,torque,pressure,viscous,tank_torque,control_torque_1,control_torque_2,max_change,growth,turn,residual,dp_max,pressure_iterations,viscous_iterations\n";
   const double period = s.symmetry_period(), omega = s.omega();
   const auto t_run = Clock::now();
-  double pressure_seconds = 0.0, viscous_seconds = 0.0, step_seconds = 0.0;
-  long pressure_iterations = 0, viscous_iterations = 0, total_steps = 0, guarded = 0;
+  QuasiStaticTotals tot;
   std::vector<AngleResult> results;
-  std::size_t polygons = 0;
-  double spacing = 0.0, dt = 0.0;
-  for (int k = 0; k < s.qs_angles; ++k) {
+  for (int k = 0; k < s.qs_angles && tot.signal == 0; ++k) {
+    if (k > 0 && signals && StopSignals::requested() != 0) {  // came after the last angle's last step
+      tot.signal = StopSignals::requested();
+      break;
+    }
     const auto t_angle = Clock::now();
     AngleResult a;
     a.angle = period * k / s.qs_angles;
     TankState st;
     prepare(s, st, a.angle, quasi_static_fill(s));
+    if (k == 0) tot.memory.after_fill = peak_rss_bytes();
     if (k == 0) {
       write_obj(o.out + "/tank.obj", st.geometry.walls);
       pp::write_walls_vtu<3>(o.out + "/tank_walls.vtu", st.geometry.walls);
       const auto memory =
           flow::estimate_flow_memory(3, static_cast<long long>(st.position.size()), s.radius, s.pressure_solver, 1);
       if (memory.known) {
+        tot.memory.estimate = memory.bytes;
         if (o.progress) std::fprintf(stderr, "tank: expected peak memory %.3f GB (%s)\n", memory.bytes / 1e9, memory.detail.c_str());
         require_memory(memory.bytes, "the tank with " + std::to_string(st.position.size()) + " particles (" + memory.detail + ")");
       }
@@ -112,13 +105,14 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
     fp.shifting = 0.0;
     fp.density_relaxation = 0.0;
     fp.dt = s.qs_dt * st.spacing * st.spacing / fp.nu;
-    polygons = st.geometry.walls.size();
-    spacing = st.spacing;
-    dt = fp.dt;
+    tot.polygons = st.geometry.walls.size();
+    tot.spacing = st.spacing;
+    tot.dt = fp.dt;
     const std::vector<pp::Vec<3>> layout = st.position;
     flow::FlowSolver<3> solver(st.geometry.walls, fp, st.position, st.velocity);
     solver.set_pressure_outlet(bulk_pressure_reference(s, st.position));
     solver.walls_moved();
+    if (k == 0) tot.memory.after_solver = peak_rss_bytes();
     a.particles = static_cast<long>(layout.size());
     if (o.progress)
       std::fprintf(stderr, "tank quasi-static: angle %.2f deg (%d of %d over %.1f deg), %zu liquid particles "
@@ -175,13 +169,16 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
         dp_prev = std::move(dp);
       }
       a.steps = n;
-      ++total_steps;
-      step_seconds += fi.step.seconds;
-      pressure_seconds += fi.step.ppe_seconds;
-      viscous_seconds += fi.step.viscous_seconds;
-      pressure_iterations += fi.step.ppe_iterations;
-      viscous_iterations += fi.step.viscous_iterations;
-      guarded += fi.step.guarded;
+      if (k == 0 && n == 1) tot.memory.after_first_step = peak_rss_bytes();
+      ++tot.steps;
+      tot.step_seconds += fi.step.seconds;
+      tot.pressure_seconds += fi.step.ppe_seconds;
+      tot.viscous_seconds += fi.step.viscous_seconds;
+      tot.pressure_iterations += fi.step.ppe_iterations;
+      tot.viscous_iterations += fi.step.viscous_iterations;
+      tot.guarded += fi.step.guarded;
+      // A stop signal during this step: it ends here, with the wall fits and the outputs below.
+      tot.signal = signals ? StopSignals::requested() : 0;
       st.position = layout;
       st.velocity = solver.velocities();
       st.pressure = solver.pressures();
@@ -194,10 +191,18 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
       const double change = n > 10 ? std::abs(drive.back() - drive[drive.size() - 11]) / std::abs(drive.back())
                                    : std::numeric_limits<double>::infinity();
       const StopDecision stop = quasi_static_stop(s, n, change, residual);
-      const bool converged = stop.converged, last = stop.last;
+      const bool converged = stop.converged, last = stop.last || tot.signal != 0;
       a.residual = residual;
       a.torque_change = change;
       a.stop_reason = stop.reason;
+      if (tot.signal != 0 && !converged) {
+        char at[96];
+        std::snprintf(at, sizeof at, "angle %.2f deg (%d of %d), step %d", a.angle * 180 / std::numbers::pi, k + 1,
+                      s.qs_angles, n);
+        tot.interrupted_at = at;
+        a.stop_reason = std::string("interrupted by ") + StopSignals::name(tot.signal) + " at step " +
+                        std::to_string(n) + ", not converged";
+      }
       // The wall fits (half a step's time at 8.5e3) only every 10 steps and at the last: they are
       // reported, not the monitor; the CSV repeats the last value between.
       if (n == 1 || n % 10 == 0 || last) {
@@ -210,7 +215,8 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
       steps_csv << a.angle * 180 / std::numbers::pi << ',' << n << ',' << a.impeller.drive << ','
                 << a.impeller.drive_pressure << ',' << a.impeller.drive_viscous << ',' << a.tank.total << ','
                 << a.control[0].drive << ',' << a.control[1].drive << ',' << fi.max_change / tip_speed << ',' << growth
-                << ',' << turn << ',' << residual << ',' << dp_max << '\n';
+                << ',' << turn << ',' << residual << ',' << dp_max << ',' << fi.step.ppe_iterations << ','
+                << fi.step.viscous_iterations << '\n';
       steps_csv.flush();
       if (o.progress && (n % 10 == 0 || n == 1))
         std::fprintf(stderr, "tank quasi-static: step %d  drive torque %.5g N m (pressure %.3g, viscous %.3g)  "
@@ -220,10 +226,8 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
                      a.control[1].drive, change, fi.max_change / tip_speed, layout[fi.max_at].head<2>().norm(),
                      layout[fi.max_at][2], std::atan2(layout[fi.max_at][1], layout[fi.max_at][0]) * 180 / std::numbers::pi,
                      st.pressure[fi.max_at], growth, turn, residual, fi.step.seconds);
-      if (converged) {
-        a.steady = true;
-        break;
-      }
+      if (converged) a.steady = true;
+      if (last) break;
       if (accelerate && n < s.qs_max_steps) {
         // The next state from this step's (x, step(x)); the last step's output stays the result.
         flow::set_frozen_state<3>(solver, layout, anderson.next(x_before, flow::frozen_state<3>(solver)));
@@ -239,7 +243,7 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
     char name[64];
     std::snprintf(name, sizeof name, "/liquid_angle_%02d.vtu", k);
     pp::write_vtu<3>(o.out + name, particle_set(st));
-    if (k + 1 == s.qs_angles) {
+    if (k + 1 == s.qs_angles || tot.signal != 0) {
       pp::write_csv<3>(o.out + "/liquid_final.csv", particle_set(st));
       // The predicted u* (no-slip through the mirrors; the projected u slips by (1 - theta) dt/rho
       // grad phi when theta < 1): `--torque-balance` on it tells the wall fits' reading apart.
@@ -267,90 +271,21 @@ void run_quasi_static(const Scene& s, const RunOptions& o) {
                    a.control[1].drive, a.stop_reason.c_str());
     results.push_back(std::move(a));
   }
-  // Means over the angles.
-  const double na = static_cast<double>(results.size());
-  double drive = 0, dp = 0, dv = 0, tank = 0, c0 = 0, c1 = 0;
-  bool steady = true;
-  nlohmann::ordered_json per_angle = nlohmann::json::array();
-  for (const auto& a : results) {
-    drive += a.impeller.drive / na, dp += a.impeller.drive_pressure / na, dv += a.impeller.drive_viscous / na;
-    tank += a.tank.total / na, c0 += a.control[0].drive / na, c1 += a.control[1].drive / na;
-    steady = steady && a.steady;
-    per_angle.push_back({{"angle_deg", a.angle * 180 / std::numbers::pi}, {"steps", a.steps}, {"steady", a.steady},
-                         {"torque", a.impeller.drive}, {"torque_pressure", a.impeller.drive_pressure},
-                         {"torque_viscous", a.impeller.drive_viscous}, {"power_number", a.impeller.power_number},
-                         {"tank_torque", a.tank.total}, {"tank_torque_pressure", a.tank.pressure},
-                         {"control_radius", {a.control[0].radius, a.control[1].radius}},
-                         {"control_torque", {a.control[0].drive, a.control[1].drive}},
-                         {"control_through", {a.control[0].through, a.control[1].through}},
-                         {"control_walls", {a.control[0].walls, a.control[1].walls}},
-                         {"residual", a.residual},
-                         {"torque_change", std::isfinite(a.torque_change) ? nlohmann::json(a.torque_change) : nlohmann::json()},
-                         {"stop_reason", a.stop_reason}, {"anderson_restarts", a.restarts},
-                         {"anderson_dropped", a.dropped}, {"seconds", a.seconds}});
+  if (tot.signal != 0 && tot.interrupted_at.empty()) {  // the signal came as an angle converged
+    char at[96];
+    std::snprintf(at, sizeof at, "angle %.2f deg (%zu of %d) converged", results.back().angle * 180 / std::numbers::pi,
+                  results.size(), s.qs_angles);
+    tot.interrupted_at = at;
   }
-  const double control = 0.5 * (c0 + c1);
-  // The run's: the first angle that did not converge, else the last angle's.
-  std::string stop_reason = results.back().stop_reason;
-  for (auto it = results.rbegin(); it != results.rend(); ++it)
-    if (!it->steady) {
-      char at[64];
-      std::snprintf(at, sizeof at, "angle %.2f deg: ", it->angle * 180 / std::numbers::pi);
-      stop_reason = at + it->stop_reason;
-    }
-  const double np_of = power_number(power(s.speed, 1.0), s.density, s.speed, s.swept_diameter());  // Np per N m
-  const double steps = static_cast<double>(std::max(1L, total_steps)), share = step_seconds > 0 ? step_seconds : 1.0;
-  nlohmann::ordered_json j = {
-      {"particles", results.front().particles},
-      {"polygons", polygons},
-      {"reynolds", s.reynolds},
-      // The control cylinders' torque (the route that reads no value on the thin plates, and the
-      // one the broadside disk verifies: docs/tank.md); the impeller's wall fits beside it.
-      {"power_number", control * np_of},
-      {"np_re", control * np_of * s.reynolds},
-      {"revolutions", results.back().angle / (2.0 * std::numbers::pi)},
-      {"seconds", since(t_run)},
-      {"seconds_per_step", step_seconds / steps},
-      {"steady", steady},
-      {"steps", total_steps},
-      {"torque", control},
-      {"pressure_iterations", static_cast<double>(pressure_iterations) / steps},
-      {"pressure_share", pressure_seconds / share},
-      {"viscous_iterations", static_cast<double>(viscous_iterations) / steps},
-      {"viscous_share", viscous_seconds / share},
-      {"spacing", spacing},
-      {"dt", dt},
-      {"threads", omp_get_max_threads()},
-      {"mode", "quasi_static"},
-      {"acceleration", s.qs_acceleration},
-      {"pressure_keep", s.qs_pressure_keep},
-      {"increment_wall", s.qs_increment_wall},
-      {"stabilisation", s.qs_stabilisation},
-      {"stabilisation_rows", s.qs_stabilisation_rows},
-      {"stabilisation_form", s.qs_stabilisation_form},
-      {"tolerance", s.qs_tolerance},
-      {"residual_tolerance", s.qs_residual_tolerance},
-      // Why each angle stopped (tank/stop_rule.hpp); the per-angle reasons are under "angles".
-      {"stop_reason", stop_reason},
-      {"np_re_route", "control cylinders (mean of np_re_control)"},
-      {"np_re_wall", drive * np_of * s.reynolds},
-      {"torque_wall", drive},
-      {"torque_pressure", dp},
-      {"torque_viscous", dv},
-      {"np_re_tank", tank * np_of * s.reynolds},
-      {"tank_over_impeller", tank / drive},
-      {"tank_over_control", tank / control},
-      {"np_re_control", {c0 * np_of * s.reynolds, c1 * np_of * s.reynolds}},
-      {"guarded_rows", guarded},
-      {"angles", per_angle}};
-  std::ofstream(o.out + "/summary.json") << j.dump(2) << "\n";
-  if (o.progress)
-    std::fprintf(stderr, "tank quasi-static: %s, %zu angles, %ld steps (%.1f s): Np Re %.4g / %.4g through the "
-                 "control cylinders (Kp ~ 70); %.4g from the impeller's wall stresses (pressure part %.3g), %.4g from "
-                 "the tank's\n", steady ? "steady" : "NOT steady", results.size(), total_steps, since(t_run),
-                 c0 * np_of * s.reynolds, c1 * np_of * s.reynolds, drive * np_of * s.reynolds, dp / drive,
-                 tank * np_of * s.reynolds);
+  tot.seconds = since(t_run);
+  write_quasi_static_summary(s, o, results, tot);
+  if (tot.signal != 0) {
+    if (o.progress) std::fprintf(stderr, "tank quasi-static: stopped by %s after %s; summary.json written\n",
+                                 StopSignals::name(tot.signal), tot.interrupted_at.c_str());
+    return tot.signal;  // no charts: the caller exits with 128 + signal
+  }
   if (o.plot) run_plot_script("plot_tank.py", o.out);
+  return 0;
 }
 
 }  // namespace pamg::mps::tank

@@ -25,13 +25,17 @@
 //
 // Outputs under --out: torque.csv (one row per angle: t = theta/omega, revolutions =
 // theta/2pi, the impeller's wall-fit torque, its parts, Np), quasi_static.csv (every
-// pseudo-step of every angle, all routes), summary.json (the moving run's keys, revolutions =
+// pseudo-step of every angle, all routes, the step's PPE iterations and its viscous ones summed
+// over the three components), summary.json (the moving run's keys, revolutions =
 // the last angle's, plus mode, the routes, per angle), liquid_final.csv (the last angle) and
 // liquid_angle_K.vtu (the field at each angle), charts.
 #include "tank/run.hpp"
 
 namespace pamg::mps::tank {
 
-void run_quasi_static(const Scene& s, const RunOptions& o);
+// Returns 0, or the signal (SIGINT, SIGTERM) that stopped it when o.stop_on_signals: the step
+// under way ends, summary.json is written over the angles begun (completed false, stop the
+// signal's name, stop_reason "interrupted: ..."), no charts.
+int run_quasi_static(const Scene& s, const RunOptions& o);
 
 }  // namespace pamg::mps::tank

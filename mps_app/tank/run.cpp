@@ -137,7 +137,10 @@ std::vector<std::uint8_t> pressure_reference(const std::vector<pp::Vec<3>>& x) {
 }
 
 void run(const Scene& s, const RunOptions& o) {
-  if (s.quasi_static()) return run_quasi_static(s, o);
+  if (s.quasi_static()) {
+    run_quasi_static(s, o);
+    return;
+  }
   std::filesystem::create_directories(o.out);
   TankState st;
   prepare(s, st);

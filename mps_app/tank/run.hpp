@@ -67,6 +67,9 @@ struct RunOptions {
   bool plot = true;  // draw the charts with scripts/plot_tank.py at the end
   // Checkpoints, signal stops and resume (tank/checkpoint.hpp); none when null.
   TankCheckpoints* checkpoints = nullptr;
+  // The quasi-static run (no checkpoints): SIGINT / SIGTERM end it after the current step with
+  // its summary (tank/quasi_static.hpp); off, the signals act as usual.
+  bool stop_on_signals = false;
   // Steps (1-based) whose linear systems (three viscous components and the pressure) are
   // written as Matrix Market under out/systems/ (step_N_<system>.mtx and step_N_<system>_rhs.mtx),
   // to be solved again with other solvers (scripts/tank_compare_solvers.py).

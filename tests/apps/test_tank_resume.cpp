@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <cmath>
 #include <csignal>
 
 #include "flow/projection.hpp"
@@ -229,4 +230,48 @@ TEST(TankResume, SteadinessDetectorContinuesAcrossAResume) {
   EXPECT_EQ(summary(stopped)["resumed_from_step"], at);
   // And a run that ended steady is not resumed.
   EXPECT_NE(error_of([&] { still_run(stopped, -1, true); }).find("nothing to resume"), std::string::npos);
+}
+
+// The quasi-static run has no checkpoint, but a SIGTERM still ends it cleanly (its item of
+// issue 10's run control): the step under way ends, summary.json says it was interrupted, where,
+// and how many steps were done (one quasi_static.csv row each, with the step's iterations), and
+// the exit status is 128 + SIGTERM. 1000 particles, two angles of 400 steps: it cannot end first.
+TEST(TankResume, QuasiStaticSigtermWritesTheSummaryOfTheStepsDone) {
+  const fs::path out = scratch("tank_quasi_static_sigterm");
+  fs::create_directories(out);
+  const fs::path scene = out / "scene.toml";
+  std::ofstream(scene) << "[quasi_static]\nangles = 2\nmin_steps = 400\nmax_steps = 400\npressure_keep = 0.9\n";
+  const pid_t pid = spawn({"tank", "--scene", scene.string(), "--quasi-static", "--particles", "1000", "--threads",
+                           "1", "--quiet", "--no-plot", "--out", out.string()},
+                          out.string() + ".err");
+  ASSERT_TRUE(wait_until(pid, [&] { return count_lines(out / "quasi_static.csv") >= 3; }))
+      << "the run ended before it could be stopped: " << slurp(out.string() + ".err");
+  const int st = stop(pid, SIGTERM);
+  ASSERT_TRUE(WIFEXITED(st)) << "killed instead of stopping cleanly";
+  EXPECT_EQ(WEXITSTATUS(st), 128 + SIGTERM);
+  ASSERT_TRUE(fs::exists(out / "summary.json")) << slurp(out.string() + ".err");
+  const auto js = summary(out);
+  EXPECT_EQ(js["stop"], "SIGTERM");
+  EXPECT_EQ(js["completed"], false);
+  EXPECT_EQ(js["steady"], false);
+  const std::string why = js["stop_reason"];
+  EXPECT_EQ(why.rfind("interrupted: stopped by SIGTERM after angle 0.00 deg (1 of 2), step ", 0), 0u) << why;
+  const long steps = js["steps"].get<long>();
+  EXPECT_GE(steps, 2);
+  EXPECT_LT(steps, 400);
+  EXPECT_EQ(count_lines(out / "quasi_static.csv"), 1 + steps);  // every step done has its row
+  ASSERT_EQ(js["angles"].size(), 1u);
+  EXPECT_EQ(js["angles"][0]["steps"], steps);
+  EXPECT_TRUE(std::isfinite(js["np_re"].get<double>()));
+  EXPECT_TRUE(fs::exists(out / "liquid_final.csv"));  // for --torque-balance
+  // The per-step iterations: the last two columns, positive on every row.
+  std::ifstream csv(out / "quasi_static.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_NE(line.find(",dp_max,pressure_iterations,viscous_iterations"), std::string::npos) << line;
+  while (std::getline(csv, line)) {
+    const auto last = line.rfind(','), before = line.rfind(',', last - 1);
+    EXPECT_GT(std::stoi(line.substr(before + 1, last - before - 1)), 0) << line;
+    EXPECT_GT(std::stoi(line.substr(last + 1)), 0) << line;
+  }
 }
