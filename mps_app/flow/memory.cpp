@@ -42,20 +42,30 @@ FlowMemoryEstimate estimate_flow_memory(int dimension, long long particles, doub
   const double held = static_cast<double>(one.solve_bytes) - process;
   const double solvers =
       systems == 0 ? 0.0 : systems * held + (static_cast<double>(one.setup_bytes) - process);
-  // The particles (the neighbour list, the LSMPS coefficients per neighbour, the assembly's
-  // temporaries, the mirrors) and what the application adds to the process (geometry, output):
-  // 35 bytes per neighbour, 600 per particle and 25 MB, fitted so that the estimate stays above
-  // the peak resident set of `pamg-mps tank` at 2.3x10^3 to 9.2x10^4 particles (docs/tank.md).
-  const double per_neighbour = 35.0, per_particle = 600.0, application = 25e6;
+  // The particles: the implicit systems' assembly (flow::assemble_implicit: both CSR matrices
+  // and their mirror-folded rows), the LSMPS coefficients, the neighbour lists, the step's
+  // vectors and the mirrors. Measured with heaptrack in `pamg-mps tank --quasi-static` at 8.6x10^3
+  // particles (session 12, docs/history/tank-log.md): 4.9 + 4.2 + 1.5 + 1.4 + 0.5 KB per particle
+  // = 12.5 KB live at the first step's peak, i.e. 600 bytes per particle and 95 per neighbour (the
+  // previous 35 per neighbour left the estimate 25-35 % under the peaks at 3x10^4 to 2x10^5). The
+  // application's own base (13-17 MB of resident set after the fill, measured) is within the
+  // model's process base, so nothing is added for it.
+  const double per_neighbour = 95.0, per_particle = 600.0, application = 0.0;
   const double particle_bytes = n * (per_particle + per_neighbour * neighbours);
+  // A whole run's peak is above its first step's: the allocator keeps freed blocks of the steps'
+  // rebuilt structures (at 3x10^4, 2 threads: 538 MB after the first step, 816 MB at the end of
+  // three angles; 1.15 after 12 steps at 8.6x10^3 on 1 thread). 1.4 bounds every whole
+  // quasi-static run measured, 8.6x10^3 to 2x10^5 (estimate / peak 1.25-1.53; test_flow_memory.cpp).
+  const double retention = 1.4;
   f.base = process + application;
-  f.bytes = f.base + solvers + particle_bytes;
+  f.bytes = f.base + retention * (solvers + particle_bytes);
   f.known = true;
-  char buf[240];
+  char buf[360];
   std::snprintf(buf, sizeof buf,
-                "%.0f neighbours per particle; particles %.3g GB, %d %s solvers %.3g GB (%s)",
+                "%.0f neighbours per particle; particles %.3g GB, %d %s solvers %.3g GB (%s), both x %.1f for "
+                "what the allocator keeps over a run",
                 neighbours, particle_bytes / 1e9, systems, backend.c_str(), solvers / 1e9,
-                one.basis.c_str());
+                one.basis.c_str(), retention);
   f.detail = buf;
   return f;
 }

@@ -84,7 +84,13 @@ TorqueBalance torque_balance(const Scene& s, const std::string& dir) {
   st.position = std::move(liquid.set.position);
   st.velocity = std::move(liquid.set.velocity);
   st.pressure = std::move(liquid.set.pressure);
-  if (static_cast<long long>(st.position.size()) != j.at("particles").get<long long>())
+  // A quasi-static run's liquid_final.csv is its last angle's fill, whose count differs from the
+  // first angle's (summary "particles") by a few.
+  const auto& angles = j.contains("angles") ? j["angles"] : nlohmann::json();
+  const long long expected = !angles.empty() && angles.back().contains("particles")
+                                 ? angles.back()["particles"].get<long long>()
+                                 : j.at("particles").get<long long>();
+  if (static_cast<long long>(st.position.size()) != expected)
     throw Error("tank: '" + dir + "/liquid_final.csv' does not hold the run's particles");
   b.impeller_drive = impeller_torque(s, st).drive;
   b.on_tank = tank_torque(s, st);

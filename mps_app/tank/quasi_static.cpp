@@ -71,8 +71,8 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
   const auto t_run = Clock::now();
   QuasiStaticTotals tot;
   std::vector<AngleResult> results;
-  for (int k = 0; k < s.qs_angles && tot.signal == 0; ++k) {
-    if (k > 0 && signals && StopSignals::requested() != 0) {  // came after the last angle's last step
+  for (int k = s.qs_first_angle; k < s.qs_angles && tot.signal == 0; ++k) {
+    if (k > s.qs_first_angle && signals && StopSignals::requested() != 0) {  // came after the last angle's last step
       tot.signal = StopSignals::requested();
       break;
     }
@@ -81,8 +81,9 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
     a.angle = period * k / s.qs_angles;
     TankState st;
     prepare(s, st, a.angle, quasi_static_fill(s));
-    if (k == 0) tot.memory.after_fill = peak_rss_bytes();
-    if (k == 0) {
+    const bool first = k == s.qs_first_angle;
+    if (first) tot.memory.after_fill = peak_rss_bytes();
+    if (first) {
       write_obj(o.out + "/tank.obj", st.geometry.walls);
       pp::write_walls_vtu<3>(o.out + "/tank_walls.vtu", st.geometry.walls);
       const auto memory =
@@ -112,7 +113,7 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
     flow::FlowSolver<3> solver(st.geometry.walls, fp, st.position, st.velocity);
     solver.set_pressure_outlet(bulk_pressure_reference(s, st.position));
     solver.walls_moved();
-    if (k == 0) tot.memory.after_solver = peak_rss_bytes();
+    if (first) tot.memory.after_solver = peak_rss_bytes();
     a.particles = static_cast<long>(layout.size());
     if (o.progress)
       std::fprintf(stderr, "tank quasi-static: angle %.2f deg (%d of %d over %.1f deg), %zu liquid particles "
@@ -169,7 +170,7 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
         dp_prev = std::move(dp);
       }
       a.steps = n;
-      if (k == 0 && n == 1) tot.memory.after_first_step = peak_rss_bytes();
+      if (first && n == 1) tot.memory.after_first_step = peak_rss_bytes();
       ++tot.steps;
       tot.step_seconds += fi.step.seconds;
       tot.pressure_seconds += fi.step.ppe_seconds;

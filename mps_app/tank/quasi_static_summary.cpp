@@ -18,7 +18,7 @@ namespace {
 double degrees(double rad) { return rad * 180 / std::numbers::pi; }
 
 nlohmann::ordered_json angle_json(const AngleResult& a) {
-  return {{"angle_deg", degrees(a.angle)}, {"steps", a.steps}, {"steady", a.steady},
+  return {{"angle_deg", degrees(a.angle)}, {"particles", a.particles}, {"steps", a.steps}, {"steady", a.steady},
           {"torque", a.impeller.drive}, {"torque_pressure", a.impeller.drive_pressure},
           {"torque_viscous", a.impeller.drive_viscous}, {"power_number", a.impeller.power_number},
           {"tank_torque", a.tank.total}, {"tank_torque_pressure", a.tank.pressure},
@@ -56,10 +56,10 @@ void write_quasi_static_summary(const Scene& s, const RunOptions& o, const std::
       std::snprintf(at, sizeof at, "angle %.2f deg: ", degrees(it->angle));
       stop_reason = at + it->stop_reason;
     }
-  const bool completed = t.signal == 0 && static_cast<int>(results.size()) == s.qs_angles;
+  const bool completed = t.signal == 0 && static_cast<int>(results.size()) == s.qs_angles - s.qs_first_angle;
   if (t.signal != 0)
     stop_reason = std::string("interrupted: stopped by ") + StopSignals::name(t.signal) + " after " + t.interrupted_at +
-                  "; " + std::to_string(results.size()) + " of " + std::to_string(s.qs_angles) +
+                  "; " + std::to_string(results.size()) + " of " + std::to_string(s.qs_angles - s.qs_first_angle) +
                   " angles begun, the means are over those (the quasi-static run cannot be resumed)";
   const double np_of = power_number(power(s.speed, 1.0), s.density, s.speed, s.swept_diameter());  // Np per N m
   const double steps = static_cast<double>(std::max(1L, t.steps)), share = t.step_seconds > 0 ? t.step_seconds : 1.0;
@@ -92,6 +92,7 @@ void write_quasi_static_summary(const Scene& s, const RunOptions& o, const std::
       {"stabilisation_rows", s.qs_stabilisation_rows},
       {"stabilisation_form", s.qs_stabilisation_form},
       {"tolerance", s.qs_tolerance},
+      {"first_angle", s.qs_first_angle},
       {"residual_tolerance", s.qs_residual_tolerance},
       // As the moving run's (tank/checkpoint.cpp): "completed" or the signal's name.
       {"completed", completed},

@@ -113,6 +113,8 @@ void Scene::validate() const {
   if (mode != "moving" && mode != "quasi_static")
     throw Error("tank: solver.mode = '" + mode + "' is not one of moving, quasi_static");
   require(qs_angles >= 1 && qs_angles <= 360, "quasi_static.angles", qs_angles, "1 to 360");
+  require(qs_first_angle >= 0 && qs_first_angle < qs_angles, "quasi_static.first_angle", qs_first_angle,
+          "0 to quasi_static.angles - 1");
   require(qs_dt > 0 && qs_dt <= 1000, "quasi_static.dt", qs_dt, "(0, 1000] l0^2/nu");
   require(qs_max_steps >= 1 && qs_max_steps <= 100000, "quasi_static.max_steps", qs_max_steps, "1 to 100000");
   require(qs_min_steps >= 1 && qs_min_steps <= qs_max_steps, "quasi_static.min_steps", qs_min_steps,
@@ -192,6 +194,7 @@ Scene from_toml(TomlScene& t) {
   t.read("solver", "incremental_pressure", s.incremental_pressure);
   t.read("solver", "mode", s.mode);
   t.read("quasi_static", "angles", s.qs_angles);
+  t.read("quasi_static", "first_angle", s.qs_first_angle);
   t.read("quasi_static", "dt", s.qs_dt);
   t.read("quasi_static", "max_steps", s.qs_max_steps);
   t.read("quasi_static", "min_steps", s.qs_min_steps);

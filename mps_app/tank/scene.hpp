@@ -71,6 +71,8 @@ struct Scene {
   std::string mode = "moving";
   // [quasi_static]
   int qs_angles = 3;           // impeller angles over one period 2 pi / lcm(blades, baffles)
+  int qs_first_angle = 0;      // the run does angles k = first_angle .. angles - 1 of that grid (one
+                               // angle of a size too big for the whole period in one sitting)
   double qs_dt = 1.6;          // the pseudo-time step, in l0^2 / nu
   int qs_max_steps = 200;      // pseudo-time steps at most per angle
   int qs_min_steps = 40;       // and at least

@@ -5,7 +5,8 @@
 set(_reliability ${CMAKE_CURRENT_SOURCE_DIR}/test_dam_break_resume.cpp
                  ${CMAKE_CURRENT_SOURCE_DIR}/test_tank_resume.cpp
                  ${CMAKE_CURRENT_SOURCE_DIR}/test_hybrid_resume.cpp
-                 ${CMAKE_CURRENT_SOURCE_DIR}/test_dam_break_memory.cpp)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/test_dam_break_memory.cpp
+                 ${CMAKE_CURRENT_SOURCE_DIR}/test_tank_memory.cpp)
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(REMOVE_ITEM _tests ${_reliability})
 find_package(nlohmann_json 3 CONFIG REQUIRED)

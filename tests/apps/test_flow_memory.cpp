@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include "temp_dir.hpp"
 #include "flow/memory.hpp"
@@ -34,6 +35,22 @@ TEST(FlowMemory, GrowsWithParticlesAndNeighbours) {
   EXPECT_GT(explicit_only.bytes, explicit_only.base);
 }
 
+// The peaks of `pamg-mps tank --quasi-static` at theta = 0.9, 2 threads, whole runs (measured
+// with /usr/bin/time: session 11 at 1.2x10^5 and 2x10^5, session 12 at 8.6x10^3 and 3.0x10^4;
+// docs/history/tank-log.md, "Session 12: ... the memory estimate"): the estimate is above each
+// and at most 60 % above (the model before session 12 was 35 % below at 3x10^4 and 25-30 % below
+// the two largest).
+TEST(FlowMemory, BoundsTheQuasiStaticTanksMeasuredPeaks) {
+  const std::pair<long long, double> measured[] = {
+      {8'608, 209e6}, {30'236, 816e6}, {119'510, 2.583e9}, {199'588, 4.590e9}};
+  for (const auto& [particles, peak] : measured) {
+    const auto e = flow::estimate_flow_memory(3, particles, 3.1, "pa-amg", 2);
+    ASSERT_TRUE(e.known);
+    EXPECT_GE(e.bytes / peak, 1.0) << particles << " particles: " << e.bytes / 1e9 << " GB";
+    EXPECT_LE(e.bytes / peak, 1.6) << particles << " particles: " << e.bytes / 1e9 << " GB";
+  }
+}
+
 TEST(FlowMemory, UnknownForADirectSolverAndRefusesBadArguments) {
   EXPECT_FALSE(flow::estimate_flow_memory(3, 1000, 3.1, "direct", 1).known);
   EXPECT_THROW(flow::estimate_flow_memory(4, 1000, 3.1, "pa-amg", 1), pamg::Error);
@@ -47,7 +64,7 @@ TEST(FlowMemory, TankRefusesToStartBeyondTheMemoryLimit) {
   std::filesystem::remove_all(out);
   pamg::mps::tank::Scene s;
   s.particles = 200'000;
-  // 0.5 GB: 2x10^5 tank particles need ~2.8
+  // 0.5 GB: 2x10^5 tank particles need ~6.5
   const auto refusal = pamg::testing::refusal_under_limit(
       "500000000", [&] { pamg::mps::tank::run(s, {out.string(), false, false}); });
   if (!refusal) FAIL() << "no error";

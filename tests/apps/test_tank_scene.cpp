@@ -106,6 +106,9 @@ TEST(TankScene, QuasiStaticKeysAreReadAndRefusedWithTheirKey) {
   EXPECT_FALSE(tank::Scene{}.quasi_static());
   EXPECT_NE(refusal("[solver]\nmode = \"frozen\"\n").find("solver.mode"), std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\nangles = 0\n").find("quasi_static.angles"), std::string::npos);
+  EXPECT_NE(refusal("[quasi_static]\nangles = 3\nfirst_angle = 3\n").find("quasi_static.first_angle"), std::string::npos);
+  EXPECT_NE(refusal("[quasi_static]\nfirst_angle = -1\n").find("quasi_static.first_angle"), std::string::npos);
+  EXPECT_EQ(tank::parse_scene("[quasi_static]\nangles = 3\nfirst_angle = 1\n", "t.toml").qs_first_angle, 1);
   EXPECT_NE(refusal("[quasi_static]\ndt = -1.0\n").find("quasi_static.dt"), std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\ntolerance = 0.0\n").find("quasi_static.tolerance"), std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\nmin_steps = 300\n").find("quasi_static.min_steps"), std::string::npos);
