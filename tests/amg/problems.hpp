@@ -2,6 +2,7 @@
 // Matrices shared by several test files.
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -23,6 +24,13 @@ inline double true_relative_residual(const CsrMatrix& a, const std::vector<doubl
     bb += static_cast<long double>(b[i]) * b[i];
   }
   return bb > 0 ? static_cast<double>(std::sqrt(rr / bb)) : static_cast<double>(std::sqrt(rr));
+}
+
+// The identity row map 0, 1, ..., n - 1 (a remap onto the same rows).
+inline std::vector<index_t> identity_map(index_t n) {
+  std::vector<index_t> map(n);
+  std::iota(map.begin(), map.end(), 0);
+  return map;
 }
 
 // Uniform entries in (-1, 1), reproducible from the seed.

@@ -12,17 +12,14 @@
 #include "pamg/cycle_kernels.hpp"
 #include "pamg/gallery.hpp"
 #include "pamg/hierarchy.hpp"
+#include "problems.hpp"
 #include "pamg/kcycle.hpp"
 
 namespace {
 
 using pamg::index_t;
 
-std::vector<index_t> identity(index_t n) {
-  std::vector<index_t> map(n);
-  std::iota(map.begin(), map.end(), 0);
-  return map;
-}
+using pamg::testing::identity_map;
 
 pamg::CycleParams with_lines() {
   pamg::CycleParams c;
@@ -67,7 +64,7 @@ TEST(ReuseLines, LevelsWithoutLinesAreNotSearchedAgainAndGiveTheFreshCycle) {
   ASSERT_EQ(parts.lines_absent.size(), static_cast<std::size_t>(h.num_levels()));
   for (int k = 0; k < h.num_levels(); ++k) EXPECT_TRUE(parts.lines_absent[k]) << "level " << k;
   const pamg::CsrMatrix b = rescaled(a);
-  ASSERT_TRUE(h.remap(b.view(), identity(a.rows), false, &parts));
+  ASSERT_TRUE(h.remap(b.view(), identity_map(a.rows), false, &parts));
   pamg::KCycle from_parts(h, with_lines(), std::move(parts));
   expect_fresh_cycle(h, from_parts);
   // The decision goes on to the next remap.
@@ -91,7 +88,7 @@ TEST(ReuseLines, LevelsWithLinesAreSearchedAgain) {
   ASSERT_TRUE(parts.blocks[0].has_lines());
   EXPECT_FALSE(parts.lines_absent[0]);
   const pamg::CsrMatrix b = rescaled(a);
-  ASSERT_TRUE(h.remap(b.view(), identity(a.rows), false, &parts));
+  ASSERT_TRUE(h.remap(b.view(), identity_map(a.rows), false, &parts));
   pamg::KCycle from_parts(h, with_lines(), std::move(parts));
   expect_fresh_cycle(h, from_parts);
   const pamg::KCycleParts next = from_parts.release_parts();
@@ -114,7 +111,7 @@ TEST(ReuseLines, TheDecisionIsTheLastFullSetups) {
     parts = first.release_parts();
   }
   ASSERT_TRUE(parts.lines_absent[0]);
-  ASSERT_TRUE(h.remap(aniso.view(), identity(iso.rows), false, &parts));
+  ASSERT_TRUE(h.remap(aniso.view(), identity_map(iso.rows), false, &parts));
   pamg::KCycle kept(h, with_lines(), std::move(parts));
   EXPECT_FALSE(kept.release_parts().blocks[0].has_lines());
   pamg::KCycle fresh(h, with_lines());

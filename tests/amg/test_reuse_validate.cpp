@@ -16,16 +16,13 @@
 #include "pamg/error.hpp"
 #include "pamg/gallery.hpp"
 #include "pamg/hierarchy.hpp"
+#include "problems.hpp"
 
 namespace {
 
 using pamg::index_t;
 
-std::vector<index_t> identity(index_t n) {
-  std::vector<index_t> map(n);
-  std::iota(map.begin(), map.end(), 0);
-  return map;
-}
+using pamg::testing::identity_map;
 
 // D a D with d_i = 1 + by (i mod 7): new values, still symmetric.
 pamg::CsrMatrix scaled(const pamg::CsrMatrix& a, double by) {
@@ -70,7 +67,7 @@ TEST(ReuseValidate, SpareMatrixRemapIsTheCopyRemapAndRejectsBadMatrices) {
   tested.symmetry = pamg::Symmetry::automatic;  // validated and tested, then copied
   pamg::Hierarchy h(a.view(), given), ref(a.view(), tested);
   ASSERT_GE(h.num_levels(), 3);
-  const std::vector<index_t> id = identity(a.rows);
+  const std::vector<index_t> id = identity_map(a.rows);
 
   // Corruptions, each at row 17 (validate() names the row): NaN, unsorted, duplicate, an
   // out-of-range column, a non-positive diagonal, row pointers past the end.
