@@ -23,6 +23,23 @@ std::string refusal(const std::string& text) {
 }
 }  // namespace
 
+// scenes/tank_quasi_static.toml: the settings of session 12's converged runs (docs/tank.md), the
+// rest the defaults.
+TEST(TankScene, CommittedQuasiStaticFileHasTheMeasuredSettings) {
+  const auto s = tank::load_scene(std::string(PAMG_SOURCE_DIR) + "/scenes/tank_quasi_static.toml");
+  const tank::Scene d;
+  EXPECT_EQ(s.mode, "quasi_static");
+  EXPECT_EQ(s.qs_acceleration, "anderson");
+  EXPECT_EQ(s.qs_anderson_depth, 20);
+  EXPECT_DOUBLE_EQ(s.qs_pressure_keep, 0.99);
+  EXPECT_DOUBLE_EQ(s.qs_residual_tolerance, 1e-4);
+  EXPECT_EQ(s.qs_min_steps, 1);
+  EXPECT_EQ(s.qs_angles, 3);
+  EXPECT_EQ(s.particles, d.particles);
+  EXPECT_DOUBLE_EQ(s.qs_dt, d.qs_dt);
+  EXPECT_EQ(s.qs_fill, d.qs_fill);
+}
+
 TEST(TankScene, CommittedFileIsTheDefaults) {
   const auto s = tank::load_scene(std::string(PAMG_SOURCE_DIR) + "/scenes/tank.toml");
   const tank::Scene d;
