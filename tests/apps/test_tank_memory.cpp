@@ -14,7 +14,21 @@
 namespace fs = std::filesystem;
 using namespace resume_test;
 
+// AddressSanitizer's shadow memory and redzones add to every resident set (the sanitizer stage of
+// CI measured 408 MB against the 73 MB of the optimised build), so the bound, which is about the
+// optimised build's allocations, is not checked there.
+#if defined(__SANITIZE_ADDRESS__)
+#define PAMG_TEST_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PAMG_TEST_ADDRESS_SANITIZER 1
+#endif
+#endif
+
 TEST(TankMemory, EstimateBoundsTheMeasuredPeakOfASmallRun) {
+#if defined(PAMG_TEST_ADDRESS_SANITIZER)
+  GTEST_SKIP() << "resident sets under AddressSanitizer are not the optimised build's";
+#endif
   const fs::path out = scratch("tank_memory");
   fs::create_directories(out);
   const fs::path scene = out / "scene.toml";
