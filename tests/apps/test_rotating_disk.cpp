@@ -17,6 +17,17 @@ namespace {
 Eigen::Vector3d disk_velocity(const Eigen::Vector3d& x) {
   return pv::disk_rotation_factor(x.head<2>().norm(), x[2], 1.0) * Eigen::Vector3d(-x[1], x[0], 0.0);
 }
+
+// The broadside disk marched by the tank's frozen step: incremental, dt = 1.6 l0^2/nu.
+pv::RotatingDiskParams broadside_at_the_tanks_step(double resolution, int steps) {
+  pv::RotatingDiskParams p;
+  p.broadside = true;
+  p.resolution = resolution;
+  p.incremental = true;
+  p.dt_l0 = 1.6;
+  p.steps = steps;
+  return p;
+}
 }  // namespace
 
 // The exact field: the disk's speed on it, the far field of a rotlet whose torque is
@@ -175,12 +186,7 @@ TEST(VerifyRotatingDisk, BadParametersAreRefused) {
 // Here a/l0 = 2.5 and 15 steps from the exact field (30 steps: 0.65 and 0.50 of the route on the
 // exact field).
 TEST(VerifyRotatingDisk, BroadsideKeptPressureFractionLosesTorqueAtTheWall) {
-  pv::RotatingDiskParams p;
-  p.broadside = true;
-  p.resolution = 2.5;
-  p.incremental = true;
-  p.dt_l0 = 1.6;
-  p.steps = 15;
+  pv::RotatingDiskParams p = broadside_at_the_tanks_step(2.5, 15);
   double shell[2];
   for (int k = 0; k < 2; ++k) {
     p.pressure_keep = k == 0 ? 0.9 : 0.5;
@@ -201,12 +207,7 @@ TEST(VerifyRotatingDisk, BroadsideKeptPressureFractionLosesTorqueAtTheWall) {
 // march's fixed point: Anderson.AcceleratedStabilisedStepOnTheStirredBox, and the tank at theta
 // 0.9, 50.26 either way.)
 TEST(VerifyRotatingDisk, AndersonConvergesTheWeaklyStabilisedBroadsideMarch) {
-  pv::RotatingDiskParams p;
-  p.broadside = true;
-  p.resolution = 2.0;
-  p.incremental = true;
-  p.dt_l0 = 1.6;
-  p.steps = 30;
+  pv::RotatingDiskParams p = broadside_at_the_tanks_step(2.0, 30);
   p.pressure_keep = 0.97;
   p.anderson_depth = 20;
   p.residual_tolerance = 1e-5;
