@@ -9,6 +9,7 @@
 #include "large_arrays.hpp"
 #include "pamg/error.hpp"
 #include "parallel.hpp"
+#include "row_dot.hpp"
 #include "sweep_order.hpp"
 
 namespace pamg {
@@ -190,9 +191,7 @@ void restrict_impl(const RestrictedUpper& ru, const V* val, const double* x, dou
   // Parallel as the fine level's loops (the columns are fine rows): parallel.hpp.
 #pragma omp parallel for schedule(static) if (ru.cols > detail::kParallelRows)
   for (index_t c = 0; c < nc; ++c) {
-    double s = 0.0;
-    for (offset_t k = rp[c]; k < rp[c + 1]; ++k) s += static_cast<double>(val[k]) * x[col[k]];
-    rc[c] = s;
+    rc[c] = detail::row_sum<false>(0.0, val, col, x, rp[c], rp[c + 1]);
   }
 }
 
@@ -204,9 +203,7 @@ void spmv_dots_impl(const CsrView& a, const V* val, const double* x, double* y,
   detail::chunked_sums(static_cast<std::size_t>(a.rows), kDotChunk, np, out,
                        [&](std::size_t b, std::size_t e, double* part) {
     for (std::size_t i = b; i < e; ++i) {
-      double s = 0.0;
-      for (offset_t k = rp[i]; k < rp[i + 1]; ++k) s += static_cast<double>(val[k]) * x[col[k]];
-      y[i] = s;
+      y[i] = detail::row_sum<false>(0.0, val, col, x, rp[i], rp[i + 1]);
     }
     for (std::size_t p = 0; p < np; ++p) {  // the chunk of y is still in cache
       const double* u = pr[p].x.data();

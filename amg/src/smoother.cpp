@@ -8,6 +8,7 @@
 #include "pamg/error.hpp"
 #include "pamg/kcycle.hpp"
 #include "parallel.hpp"
+#include "row_dot.hpp"
 #include "sweep_order.hpp"
 
 namespace pamg {
@@ -93,14 +94,18 @@ void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
   const index_t* col = a.col.data();
   double* xp = x.data();
   // x_i += (b_i - sum_j a_ij x_j) / a_ii, with x_i itself still the old value in the sum.
+  // The full sweeps take two entries per trip of the loop (row_dot.hpp, bitwise the plain loop);
+  // the first sweep's ranges (about half of a row) keep the plain loop, which measured faster on
+  // the coarse levels' short ranges.
   auto relax = [&](index_t i) {
     double s = b[i];
-    offset_t first = rp[i], end = rp[i + 1];
     if constexpr (FromZero) {
-      end = first + ranges[2 * static_cast<std::size_t>(i) + 1];
-      first += ranges[2 * static_cast<std::size_t>(i)];
+      const offset_t first = rp[i] + ranges[2 * static_cast<std::size_t>(i)];
+      const offset_t end = rp[i] + ranges[2 * static_cast<std::size_t>(i) + 1];
+      for (offset_t k = first; k < end; ++k) s -= static_cast<double>(val[k]) * xp[col[k]];
+    } else {
+      s = detail::row_sum<true>(s, val, col, xp, rp[i], rp[i + 1]);
     }
-    for (offset_t k = first; k < end; ++k) s -= static_cast<double>(val[k]) * xp[col[k]];
     xp[i] += s * inv_diag[i];
   };
   // Rows of one block depend on each other through x, so a sweep over one block runs at the
