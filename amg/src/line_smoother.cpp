@@ -6,6 +6,7 @@
 // two-grid method nearly exact (condition number 1.007).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "line_sweep.hpp"
@@ -112,13 +113,23 @@ bool find_lines(const CsrView& a, SmootherBlocks& sb, double min_fraction, bool 
   };
   // Written before they are read: not initialised.
   detail::HugeBuffer<index_t> s1(static_cast<std::size_t>(n)), s2(static_cast<std::size_t>(n));
+  // In slices, stopping as soon as the rows left cannot bring the count to min_fraction: the
+  // decision of the full count, at a little over half its cost where no row has a pair (the
+  // seed's MPS levels: 1.7 fine SpMV-equivalents on level 0, session 13).
   index_t strong_rows = 0;
-#pragma omp parallel for schedule(static) reduction(+ : strong_rows) if (n > detail::kParallelRows)
-  for (index_t i = 0; i < n; ++i) {
-    strong_pair(a, i, s1[i], s2[i]);
-    strong_rows += s1[i] >= 0 ? 1 : 0;
+  constexpr index_t kSlices = 8;
+  for (index_t slice = 0; slice < kSlices; ++slice) {
+    const index_t lo = static_cast<index_t>(static_cast<std::int64_t>(n) * slice / kSlices);
+    const index_t hi = static_cast<index_t>(static_cast<std::int64_t>(n) * (slice + 1) / kSlices);
+    index_t found = 0;
+#pragma omp parallel for schedule(static) reduction(+ : found) if (n > detail::kParallelRows)
+    for (index_t i = lo; i < hi; ++i) {
+      strong_pair(a, i, s1[i], s2[i]);
+      found += s1[i] >= 0 ? 1 : 0;
+    }
+    strong_rows += found;
+    if (too_few(strong_rows + (n - hi))) return false;
   }
-  if (too_few(strong_rows)) return false;
   // Links: mutual strong couplings within one block (a line never crosses a block, so that
   // the blocks of one colour stay independent). At most two per row. A link is mutual, so
   // every row of a unit of two rows or more has one.

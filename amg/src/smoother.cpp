@@ -23,33 +23,52 @@ SmootherBlocks color_blocks(const CsrView& a, int block_rows) {
   // aggregation on coarse levels). Looking only at earlier blocks' columns would give such a
   // pair one colour: a race at 2 threads, and a sweep whose result depends on the order of the
   // blocks within a colour. For a symmetric pattern the graph is the one seen from either side.
-  std::vector<std::pair<index_t, index_t>> edges;  // (block, coupled block), both ways
-  for (index_t blk = 0; blk < nb; ++blk) {
-    const index_t lo = blk * block_rows, hi = std::min(n, lo + block_rows);
-    index_t last = -1;
-    for (offset_t k = a.row_ptr[lo]; k < a.row_ptr[hi]; ++k) {
-      // Most columns lie in the row's own block: test that first, without a division.
-      if (a.col[k] >= lo && a.col[k] < hi) continue;
-      const index_t other = a.col[k] / block_rows;
-      if (other == last) continue;
-      last = other;
-      edges.emplace_back(blk, other);
-      edges.emplace_back(other, blk);
+  // First the blocks each block reads, without repeats (a mark per block; the sort of every
+  // (block, other) pair it replaces was most of this function's 1.2-1.4 fine SpMV-equivalents
+  // on the seed's level 0, session 13): blocks are independent, so in parallel.
+  std::vector<std::vector<index_t>> reads(static_cast<std::size_t>(nb));
+  const offset_t* rp = a.row_ptr.data();
+  const index_t* col = a.col.data();
+#pragma omp parallel if (n > detail::kParallelRows)
+  {
+    std::vector<index_t> mark(static_cast<std::size_t>(nb), -1);
+#pragma omp for schedule(dynamic, 4)
+    for (index_t blk = 0; blk < nb; ++blk) {
+      const index_t lo = blk * block_rows, width = std::min(n, lo + block_rows) - lo;
+      std::vector<index_t>& out = reads[blk];
+      mark[blk] = blk;  // the block's own columns are no coupling
+      // Most columns lie in the block's own rows: a branch-free test over a run of entries
+      // first, the entries themselves only in runs that leave the block.
+      constexpr offset_t kRun = 64;
+      for (offset_t k0 = rp[lo]; k0 < rp[lo + width]; k0 += kRun) {
+        const offset_t k1 = std::min(rp[lo + width], k0 + kRun);
+        unsigned outside = 0;
+        for (offset_t k = k0; k < k1; ++k)
+          outside |= static_cast<std::uint32_t>(col[k] - lo) >= static_cast<std::uint32_t>(width);
+        if (outside == 0) continue;
+        for (offset_t k = k0; k < k1; ++k) {
+          const index_t other = col[k] / block_rows;
+          if (mark[other] == blk) continue;
+          mark[other] = blk;
+          out.push_back(other);
+        }
+      }
     }
   }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  // Each block's coupled blocks coloured before it (lower numbers), from either side; repeats
+  // do not matter (the colours in use are gathered without them below).
+  std::vector<std::vector<index_t>> earlier(static_cast<std::size_t>(nb));
+  for (index_t blk = 0; blk < nb; ++blk)
+    for (index_t other : reads[blk]) earlier[std::max(blk, other)].push_back(std::min(blk, other));
   // Greedy colouring of the block graph, blocks in natural order: for a matrix in grid or
   // cell order the blocks form a chain and two colours suffice.
   std::vector<index_t> color(nb, -1), seen_by(nb + 1, -1);
   index_t ncolors = 0;
   std::vector<index_t> used;  // colours of the neighbours of the current block
-  std::size_t e = 0;
   for (index_t blk = 0; blk < nb; ++blk) {
     used.clear();
-    for (; e < edges.size() && edges[e].first == blk; ++e) {
-      const index_t other = edges[e].second;
-      if (color[other] >= 0 && seen_by[color[other]] != blk) {
+    for (index_t other : earlier[blk]) {
+      if (seen_by[color[other]] != blk) {
         seen_by[color[other]] = blk;
         used.push_back(color[other]);
       }
@@ -186,8 +205,9 @@ detail::HugeVector<std::uint32_t> first_sweep_ranges(const CsrView& a, const Smo
   for (index_t i = 0; i < a.rows; ++i) {
     // The diagonal multiplies x_i = 0: left out like the later entries.
     detail::FirstRange range(rp[i]);
+    const detail::SweepOrder::Row row = order.row(i);
     for (offset_t k = rp[i]; k < rp[i + 1]; ++k)
-      if (col[k] != i && !order.later(i, col[k])) range.add(k);
+      if (col[k] != i && !order.later(row, col[k])) range.add(k);
     range.store(r, i);
   }
   return out;

@@ -1,0 +1,184 @@
+// restricted_upper() (cycle_kernels.hpp): the restricted upper part that the fused restricted
+// residual reads after the first forward sweep, and the first sweep's row ranges beside it.
+// Built from the matrix, the smoother's blocks and the aggregates in three passes: a count per
+// row, the aggregates' row pointers, a copy per row.
+#include <cstdint>
+#include <vector>
+
+#include "pamg/cycle_kernels.hpp"
+#include "pamg/error.hpp"
+#include "pamg/huge_vector.hpp"
+#include "parallel.hpp"
+#include "sweep_order.hpp"
+
+namespace pamg {
+namespace {
+
+// A row is "plain" when its columns are strictly increasing, all in its own block (rows
+// [lo, lo + br)) and its diagonal is among them: then its later entries are exactly those after
+// the diagonal, its first-sweep range is the entries before it, and the copy pass copies one run.
+// Most rows of a particle matrix are (blocks of 16384 rows). Returns the diagonal's place in the
+// row, or kPlainNone. Counts and flags without branches (a branch per entry on the ordering made
+// this pass 2.4 ns an entry on the seed, 2.4 fine SpMV-equivalents; session 13): with the
+// columns increasing, the diagonal is at the number of columns below it, and the row lies in
+// its block when its first and last columns do.
+constexpr std::uint32_t kPlainNone = ~std::uint32_t{0};
+constexpr std::uint32_t kRounded = std::uint32_t{1} << 31;  // beside a plain row's diagonal place
+
+std::uint32_t plain_diagonal(const index_t* c, offset_t len, index_t i, index_t lo, index_t br) {
+  if (len <= 0 || len >= static_cast<offset_t>(kRounded)) return kPlainNone;
+  index_t below = 0;
+  unsigned unsorted = 0;
+  for (offset_t q = 0; q < len; ++q) below += c[q] < i ? 1 : 0;
+  for (offset_t q = 1; q < len; ++q) unsorted |= c[q] <= c[q - 1] ? 1u : 0u;
+  const auto ubr = static_cast<std::uint32_t>(br);
+  const bool inside = static_cast<std::uint32_t>(c[0] - lo) < ubr &&
+                      static_cast<std::uint32_t>(c[len - 1] - lo) < ubr;
+  if (unsorted != 0 || !inside || below == len || c[below] != i) return kPlainNone;
+  return static_cast<std::uint32_t>(below);
+}
+
+// A plain row's later entries: the columns as they are, the values negated (-U). One loop, not
+// std::copy_n and a loop: a call per row of ~6 entries cost more than the copy.
+template <class V>
+void copy_negated(const index_t* col, const V* val, offset_t run, index_t* out_col, V* out_val) {
+  for (offset_t q = 0; q < run; ++q) {
+    out_col[q] = col[q];
+    out_val[q] = -val[q];
+  }
+}
+
+}  // namespace
+
+RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
+                                 const SmootherBlocks& sb, std::span<const index_t> members_ptr,
+                                 std::span<const index_t> members,
+                                 std::span<std::uint32_t> first_ranges) {
+  if (members_ptr.empty()) throw Error("restricted_upper: no aggregates");
+  if (!first_ranges.empty() && first_ranges.size() != 2 * static_cast<std::size_t>(a.rows))
+    throw Error("restricted_upper: the first-sweep ranges do not match the matrix");
+  std::uint32_t* ranges = first_ranges.empty() ? nullptr : first_ranges.data();
+  if (!val32.empty() && static_cast<offset_t>(val32.size()) != a.nnz())
+    throw Error("restricted_upper: the float values do not match the matrix");
+  const index_t n = a.rows;
+  const index_t nc = static_cast<index_t>(members_ptr.size()) - 1;
+  const detail::SweepOrder order(sb);  // relaxed after row i: order.later(order.row(i), j)
+  const offset_t* rp = a.row_ptr.data();
+  const index_t* col = a.col.data();
+  // With float values the sweep divides by the double a_ii but the unfused residual reads the
+  // float one: r_i = (a_ii - a32_ii) x_i - (U x)_i. That diagonal term (a relative 6e-8) is kept
+  // as one more entry, so that the fused residual is the unfused one up to the order of the sums.
+  const bool single = !val32.empty();
+  auto diagonal_rounding = [&](index_t i, offset_t k) {
+    return single && col[k] == i ? a.val[k] - static_cast<double>(val32[k]) : 0.0;
+  };
+  const bool parallel = n > detail::kParallelRows;
+  // Each aggregate's row holds its rows' later entries one after the other, in member order:
+  // columns are not merged, so that the rows of A are read once in order (twice: count, copy)
+  // and each row's entries go to a place known in advance. Merging them per column saved 41 % of
+  // the entries on the seed's matrix, but needs a search per entry and built 1.4x slower.
+  // Written before read (the count of every row): not initialised.
+  detail::HugeBuffer<offset_t> start(static_cast<std::size_t>(n));
+  // Per row, where its diagonal is when it is plain (plain_diagonal), else kPlainNone: the general
+  // loops.
+  // A plain row's diagonal rounding (single precision) is found here, and kept for the copy pass
+  // with kRounded in diag_at: the copy pass then reads no double value of a plain row, where
+  // reading a_ii again touched every cache line of A's values (105 MB on the seed).
+  detail::HugeBuffer<std::uint32_t> diag_at(static_cast<std::size_t>(n));
+  detail::HugeBuffer<float> rounding(single ? static_cast<std::size_t>(n) : 0);
+#pragma omp parallel for schedule(static) if (parallel)
+  for (index_t i = 0; i < n; ++i) {
+    const detail::SweepOrder::Row row = order.row(i);
+    const offset_t b = rp[i], e = rp[i + 1];
+    const std::uint32_t at = plain_diagonal(col + b, e - b, i, row.lo, order.block_rows());
+    if (at != kPlainNone) {
+      const offset_t d = b + at;
+      const double r = diagonal_rounding(i, d);
+      diag_at[i] = at | (r != 0 ? kRounded : 0);
+      if (r != 0) rounding[i] = static_cast<float>(r);
+      start[i] = (e - d - 1) + (r != 0 ? 1 : 0);
+      if (ranges != nullptr) {
+        ranges[2 * static_cast<std::size_t>(i)] = 0;
+        ranges[2 * static_cast<std::size_t>(i) + 1] = at;
+      }
+      continue;
+    }
+    diag_at[i] = kPlainNone;
+    // Values read only at the diagonal: the count is a pass over the columns alone (reading
+    // both value arrays at every entry made this pass as slow as the copy).
+    // The first sweep's range (first_sweep_ranges) from the same test, when asked for.
+    offset_t count = 0;
+    detail::FirstRange range(b);
+    for (offset_t k = b; k < e; ++k) {
+      const index_t j = col[k];
+      if (j == i) {
+        count += single && a.val[k] != static_cast<double>(val32[k]) ? 1 : 0;
+      } else if (order.later(row, j)) {
+        ++count;
+      } else {
+        range.add(k);
+      }
+    }
+    start[i] = count;
+    if (ranges != nullptr) range.store(ranges, i);
+  }
+  RestrictedUpper ru;
+  ru.rows = nc;
+  ru.cols = a.cols;
+  ru.row_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
+  std::vector<char> member(static_cast<std::size_t>(n), 0);
+  offset_t at = 0;
+  for (index_t c = 0; c < nc; ++c) {
+    for (index_t m = members_ptr[c]; m < members_ptr[c + 1]; ++m) {
+      const offset_t count = start[members[m]];
+      start[members[m]] = at;
+      member[members[m]] = 1;
+      at += count;
+    }
+    ru.row_ptr[c + 1] = at;
+  }
+  ru.col.resize(at);
+  (single ? ru.val32.resize(at) : ru.val.resize(at));
+  index_t* out_col = ru.col.data();
+  double* out_val = ru.val.data();
+  float* out_val32 = ru.val32.data();
+#pragma omp parallel for schedule(static) if (parallel)
+  for (index_t i = 0; i < n; ++i) {
+    if (!member[i]) continue;
+    offset_t e = start[i];
+    if (const std::uint32_t at = diag_at[i]; at != kPlainNone) {
+      // The rounding of the diagonal, then the run after it.
+      const offset_t d = rp[i] + (at & ~kRounded);
+      if ((at & kRounded) != 0) {
+        out_col[e] = i;
+        out_val32[e++] = rounding[i];
+      }
+      const offset_t run = rp[i + 1] - d - 1;
+      if (single)
+        copy_negated(col + d + 1, val32.data() + d + 1, run, out_col + e, out_val32 + e);
+      else
+        copy_negated(col + d + 1, a.val.data() + d + 1, run, out_col + e, out_val + e);
+      continue;
+    }
+    const detail::SweepOrder::Row row = order.row(i);
+    for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
+      if (col[k] == i) {  // never later than itself; kept only for its rounding
+        if (const double d = diagonal_rounding(i, k); d != 0) {
+          out_col[e] = i;
+          out_val32[e++] = static_cast<float>(d);
+        }
+        continue;
+      }
+      if (!order.later(row, col[k])) continue;
+      out_col[e] = col[k];
+      if (single)
+        out_val32[e] = -val32[k];
+      else
+        out_val[e] = -a.val[k];
+      ++e;
+    }
+  }
+  return ru;
+}
+
+}  // namespace pamg
