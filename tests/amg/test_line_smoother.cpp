@@ -194,3 +194,30 @@ TEST(LineSmoother, EarlyRefusalKeepsRowsAtTheDominanceBound) {
   ASSERT_TRUE(pamg::find_lines(above.view(), s, 0.005));  // the two lines of two rows
   EXPECT_EQ(s.lines.order.size(), 400u);
 }
+
+// find_lines counts the rows with a strong pair in slices and stops once the rows left cannot
+// bring the count to min_fraction (session 13). Here every row with a pair lies in the second
+// half (an isotropic block, then an anisotropic one of as many rows): at min_fraction 0.5 the
+// count reaches its bound only with the last slice, and the lines must be found; above it, not.
+TEST(LineSmoother, StrongRowsInTheLastSlicesStillCount) {
+  const pamg::CsrMatrix iso = pamg::gallery::poisson2d(20, 20, 1.0);
+  const pamg::CsrMatrix aniso = pamg::gallery::poisson2d(40, 10, 1e-2);
+  pamg::CsrMatrix a;
+  a.rows = a.cols = iso.rows + aniso.rows;
+  for (const pamg::CsrMatrix* part : {&iso, &aniso}) {
+    const pamg::index_t shift = part == &iso ? 0 : iso.rows;
+    for (pamg::index_t i = 0; i < part->rows; ++i) {
+      for (auto k = part->row_ptr[i]; k < part->row_ptr[i + 1]; ++k) {
+        a.col.push_back(part->col[k] + shift);
+        a.val.push_back(part->val[k]);
+      }
+      a.row_ptr.push_back(static_cast<pamg::offset_t>(a.col.size()));
+    }
+  }
+  pamg::SmootherBlocks sb = pamg::color_blocks(a.view(), 16384);
+  ASSERT_TRUE(pamg::find_lines(a.view(), sb, 0.5));
+  EXPECT_EQ(sb.lines.unit_ptr.size(), 400u + 10u + 1u);  // 400 single rows, 10 lines of 40
+  pamg::SmootherBlocks s = pamg::color_blocks(a.view(), 16384);
+  EXPECT_FALSE(pamg::find_lines(a.view(), s, 0.51));
+  EXPECT_FALSE(s.has_lines());
+}

@@ -53,9 +53,22 @@ pamg::CsrMatrix mixed_csr(index_t n, unsigned seed) {
 
 TEST(RestrictedUpper, EveryEntryIsTheDefinitions) {
   int cases = 0, plain_rows = 0, other_rows = 0;
+  struct Case {
+    unsigned seed;
+    index_t n;
+    int block_rows;
+  };
+  std::vector<Case> all;
   for (unsigned seed = 1; seed <= 3; ++seed)
-    for (int block_rows : {5, 64, 1 << 20}) {
-      const pamg::CsrMatrix a = mixed_csr(700 + 51 * seed, seed);
+    for (int block_rows : {5, 64, 1 << 20})
+      all.push_back({seed, 700 + 51 * static_cast<index_t>(seed), block_rows});
+  // Levels above the parallel bound (50000 rows), blocks of a size that is no power of two and
+  // of the default (the block numbers are found by multiplication, sweep_order.hpp).
+  all.push_back({4, 60000, 3000});
+  all.push_back({5, 60001, 16384});
+  for (const auto& [seed, n, block_rows] : all) {
+    {
+      const pamg::CsrMatrix a = mixed_csr(n, seed);
       // Aggregates of 1-3 consecutive rows, every ninth row in none; members ascending.
       std::vector<index_t> members_ptr{0}, members;
       for (index_t i = 0; i < a.rows;) {
@@ -110,10 +123,24 @@ TEST(RestrictedUpper, EveryEntryIsTheDefinitions) {
         for (offset_t e = 0; e < ru.nnz(); ++e) got[e] = single ? ru.val32[e] : ru.val[e];
         EXPECT_EQ(got, ref_val) << "seed " << seed << " blocks " << block_rows;
         EXPECT_EQ(ranges, pamg::first_sweep_ranges(a.view(), sb));
+        // The ranges from their definition: first to last entry relaxed before the row.
+        pamg::detail::HugeVector<std::uint32_t> ref_ranges(2 * static_cast<std::size_t>(a.rows));
+        for (index_t i = 0; i < a.rows; ++i) {
+          offset_t first = -1, last = a.row_ptr[i];
+          for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k)
+            if (a.col[k] != i && !later(i, a.col[k])) {
+              if (first < 0) first = k;
+              last = k + 1;
+            }
+          ref_ranges[2 * i] = static_cast<std::uint32_t>(first < 0 ? 0 : first - a.row_ptr[i]);
+          ref_ranges[2 * i + 1] = static_cast<std::uint32_t>(last - a.row_ptr[i]);
+        }
+        EXPECT_EQ(ranges, ref_ranges) << "seed " << seed << " blocks " << block_rows;
         ++cases;
       }
     }
-  EXPECT_EQ(cases, 18);
+  }
+  EXPECT_EQ(cases, 22);
   // Not vacuous: both kinds of row occur often.
   EXPECT_GT(plain_rows, 1000);
   EXPECT_GT(other_rows, 1000);
