@@ -29,6 +29,7 @@ SmootherBlocks color_blocks(const CsrView& a, int block_rows) {
   std::vector<std::vector<index_t>> reads(static_cast<std::size_t>(nb));
   const offset_t* rp = a.row_ptr.data();
   const index_t* col = a.col.data();
+  const detail::BlockDivider block_of(block_rows);
 #pragma omp parallel if (n > detail::kParallelRows)
   {
     std::vector<index_t> mark(static_cast<std::size_t>(nb), -1);
@@ -36,7 +37,6 @@ SmootherBlocks color_blocks(const CsrView& a, int block_rows) {
     for (index_t blk = 0; blk < nb; ++blk) {
       const index_t lo = blk * block_rows, width = std::min(n, lo + block_rows) - lo;
       std::vector<index_t>& out = reads[blk];
-      mark[blk] = blk;  // the block's own columns are no coupling
       // Most columns lie in the block's own rows: a branch-free test over a run of entries
       // first, the entries themselves only in runs that leave the block.
       constexpr offset_t kRun = 64;
@@ -47,7 +47,8 @@ SmootherBlocks color_blocks(const CsrView& a, int block_rows) {
           outside |= static_cast<std::uint32_t>(col[k] - lo) >= static_cast<std::uint32_t>(width);
         if (outside == 0) continue;
         for (offset_t k = k0; k < k1; ++k) {
-          const index_t other = col[k] / block_rows;
+          if (static_cast<std::uint32_t>(col[k] - lo) < static_cast<std::uint32_t>(width)) continue;
+          const index_t other = block_of(col[k]);
           if (mark[other] == blk) continue;
           mark[other] = blk;
           out.push_back(other);
