@@ -2,6 +2,7 @@
 // residual reads after the first forward sweep, and the first sweep's row ranges beside it.
 // Built from the matrix, the smoother's blocks and the aggregates in three passes: a count per
 // row, the aggregates' row pointers, a copy per row.
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -23,10 +24,14 @@ namespace {
 // columns increasing, the diagonal is at the number of columns below it, and the row lies in
 // its block when its first and last columns do.
 constexpr std::uint32_t kPlainNone = ~std::uint32_t{0};
-constexpr std::uint32_t kRounded = std::uint32_t{1} << 31;  // beside a plain row's diagonal place
+// restricted_upper()'s flags beside a row's count and place (below 2^60 entries).
+constexpr std::uint64_t kPlain = std::uint64_t{1} << 63;    // plain_diagonal found it plain
+constexpr std::uint64_t kRounded = std::uint64_t{1} << 62;  // plain, its a_ii not a float
+constexpr std::uint64_t kMember = std::uint64_t{1} << 61;   // in an aggregate
+constexpr std::uint64_t kFlags = kPlain | kRounded | kMember;
 
 std::uint32_t plain_diagonal(const index_t* c, offset_t len, index_t i, index_t lo, index_t br) {
-  if (len <= 0 || len >= static_cast<offset_t>(kRounded)) return kPlainNone;
+  if (len <= 0 || len >= static_cast<offset_t>(kPlainNone)) return kPlainNone;
   index_t below = 0;
   unsigned unsorted = 0;
   for (offset_t q = 0; q < len; ++q) below += c[q] < i ? 1 : 0;
@@ -77,15 +82,20 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
   // columns are not merged, so that the rows of A are read once in order (twice: count, copy)
   // and each row's entries go to a place known in advance. Merging them per column saved 41 % of
   // the entries on the seed's matrix, but needs a search per entry and built 1.4x slower.
-  // Written before read (the count of every row): not initialised.
-  detail::HugeBuffer<offset_t> start(static_cast<std::size_t>(n));
-  // Per row, where its diagonal is when it is plain (plain_diagonal), else kPlainNone: the general
-  // loops.
-  // A plain row's diagonal rounding (single precision) is found here, and kept for the copy pass
-  // with kRounded in diag_at: the copy pass then reads no double value of a plain row, where
-  // reading a_ii again touched every cache line of A's values (105 MB on the seed).
-  detail::HugeBuffer<std::uint32_t> diag_at(static_cast<std::size_t>(n));
-  detail::HugeBuffer<float> rounding(single ? static_cast<std::size_t>(n) : 0);
+  // Per row, written before it is read (not initialised): its count of entries, then its place
+  // in the result, with three flags in the high bits. Plain rows (plain_diagonal) keep their
+  // diagonal's place and its float rounding for the copy pass, which then reads no double value
+  // of theirs (reading a_ii again touched every cache line of A's values, 105 MB on the seed):
+  // in the first-sweep ranges when they are asked for, whose plain entries are {0, place} (the
+  // rounding's bits stand in the 0 until the copy pass restores it), else in arrays of their own.
+  // Fresh pages cost more than the walk in a process's first setup (a 1 MB array in 4 KB pages:
+  // 256 faults, 3-6 ms), so no array is added where one can hold it (session 13).
+  detail::HugeBuffer<std::uint64_t> start(static_cast<std::size_t>(n));
+  const std::size_t own = ranges == nullptr ? static_cast<std::size_t>(n) : 0;
+  detail::HugeBuffer<std::uint32_t> own_place(own), own_rounding(single ? own : 0);
+  std::uint32_t* place = ranges != nullptr ? ranges + 1 : own_place.data();
+  std::uint32_t* round_bits = ranges != nullptr ? ranges : own_rounding.data();
+  const std::size_t stride = ranges != nullptr ? 2 : 1;
 #pragma omp parallel for schedule(static) if (parallel)
   for (index_t i = 0; i < n; ++i) {
     const detail::SweepOrder::Row row = order.row(i);
@@ -94,16 +104,15 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
     if (at != kPlainNone) {
       const offset_t d = b + at;
       const double r = diagonal_rounding(i, d);
-      diag_at[i] = at | (r != 0 ? kRounded : 0);
-      if (r != 0) rounding[i] = static_cast<float>(r);
-      start[i] = (e - d - 1) + (r != 0 ? 1 : 0);
-      if (ranges != nullptr) {
+      place[stride * i] = at;  // with ranges: the range's end
+      if (r != 0)
+        round_bits[stride * i] = std::bit_cast<std::uint32_t>(static_cast<float>(r));
+      else if (ranges != nullptr)
         ranges[2 * static_cast<std::size_t>(i)] = 0;
-        ranges[2 * static_cast<std::size_t>(i) + 1] = at;
-      }
+      start[i] = static_cast<std::uint64_t>(e - d - 1 + (r != 0 ? 1 : 0)) | kPlain |
+                 (r != 0 ? kRounded : 0);
       continue;
     }
-    diag_at[i] = kPlainNone;
     // Values read only at the diagonal: the count is a pass over the columns alone (reading
     // both value arrays at every entry made this pass as slow as the copy).
     // The first sweep's range (first_sweep_ranges) from the same test, when asked for.
@@ -119,23 +128,21 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
         range.add(k);
       }
     }
-    start[i] = count;
+    start[i] = static_cast<std::uint64_t>(count);
     if (ranges != nullptr) range.store(ranges, i);
   }
   RestrictedUpper ru;
   ru.rows = nc;
   ru.cols = a.cols;
   ru.row_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
-  std::vector<char> member(static_cast<std::size_t>(n), 0);
-  offset_t at = 0;
+  std::uint64_t at = 0;
   for (index_t c = 0; c < nc; ++c) {
     for (index_t m = members_ptr[c]; m < members_ptr[c + 1]; ++m) {
-      const offset_t count = start[members[m]];
-      start[members[m]] = at;
-      member[members[m]] = 1;
-      at += count;
+      const std::uint64_t s = start[members[m]];
+      start[members[m]] = at | (s & kFlags) | kMember;
+      at += s & ~kFlags;
     }
-    ru.row_ptr[c + 1] = at;
+    ru.row_ptr[c + 1] = static_cast<offset_t>(at);
   }
   ru.col.resize(at);
   (single ? ru.val32.resize(at) : ru.val.resize(at));
@@ -144,14 +151,20 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
   float* out_val32 = ru.val32.data();
 #pragma omp parallel for schedule(static) if (parallel)
   for (index_t i = 0; i < n; ++i) {
-    if (!member[i]) continue;
-    offset_t e = start[i];
-    if (const std::uint32_t at = diag_at[i]; at != kPlainNone) {
-      // The rounding of the diagonal, then the run after it.
-      const offset_t d = rp[i] + (at & ~kRounded);
-      if ((at & kRounded) != 0) {
+    const std::uint64_t s = start[i];
+    const bool rounded = (s & kRounded) != 0;
+    float r = 0;
+    if (rounded) {
+      r = std::bit_cast<float>(round_bits[stride * i]);
+      if (ranges != nullptr) ranges[2 * static_cast<std::size_t>(i)] = 0;  // the range's start
+    }
+    if ((s & kMember) == 0) continue;
+    offset_t e = static_cast<offset_t>(s & ~kFlags);
+    if ((s & kPlain) != 0) {  // the rounding of the diagonal, then the run after it
+      const offset_t d = rp[i] + place[stride * i];
+      if (rounded) {
         out_col[e] = i;
-        out_val32[e++] = rounding[i];
+        out_val32[e++] = r;
       }
       const offset_t run = rp[i + 1] - d - 1;
       if (single)

@@ -122,6 +122,12 @@ TEST(RestrictedUpper, EveryEntryIsTheDefinitions) {
         std::vector<double> got(ru.nnz());
         for (offset_t e = 0; e < ru.nnz(); ++e) got[e] = single ? ru.val32[e] : ru.val[e];
         EXPECT_EQ(got, ref_val) << "seed " << seed << " blocks " << block_rows;
+        // Without the ranges (the plain rows' places then in arrays of their own): the same.
+        const pamg::RestrictedUpper alone = pamg::restricted_upper(
+            a.view(), single ? std::span<const float>(val32) : std::span<const float>(), sb,
+            members_ptr, members);
+        EXPECT_TRUE(alone.row_ptr == ru.row_ptr && alone.col == ru.col && alone.val == ru.val &&
+                    alone.val32 == ru.val32);
         EXPECT_EQ(ranges, pamg::first_sweep_ranges(a.view(), sb));
         // The ranges from their definition: first to last entry relaxed before the row.
         pamg::detail::HugeVector<std::uint32_t> ref_ranges(2 * static_cast<std::size_t>(a.rows));
