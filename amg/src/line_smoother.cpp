@@ -4,7 +4,10 @@
 // across them; the two-grid method then has condition number 4.1 (eigen-estimate, 32 x 32,
 // eps = 1e-3), about 18 CG iterations to 1e-8. Solving each strong line exactly makes the same
 // two-grid method nearly exact (condition number 1.007).
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -113,23 +116,35 @@ bool find_lines(const CsrView& a, SmootherBlocks& sb, double min_fraction, bool 
   };
   // Written before they are read: not initialised.
   detail::HugeBuffer<index_t> s1(static_cast<std::size_t>(n)), s2(static_cast<std::size_t>(n));
-  // In slices, stopping as soon as the rows left cannot bring the count to min_fraction: the
-  // decision of the full count, at a little over half its cost where no row has a pair (the
-  // seed's MPS levels: 1.7 fine SpMV-equivalents on level 0, session 13).
-  index_t strong_rows = 0;
-  constexpr index_t kSlices = 8;
-  for (index_t slice = 0; slice < kSlices; ++slice) {
-    const index_t lo = static_cast<index_t>(static_cast<std::int64_t>(n) * slice / kSlices);
-    const index_t hi = static_cast<index_t>(static_cast<std::int64_t>(n) * (slice + 1) / kSlices);
-    index_t found = 0;
-#pragma omp parallel for schedule(static) reduction(+ : found) if (n > detail::kParallelRows)
-    for (index_t i = lo; i < hi; ++i) {
-      strong_pair(a, i, s1[i], s2[i]);
-      found += s1[i] >= 0 ? 1 : 0;
+  // In pieces, stopping as soon as the rows not yet looked at cannot bring the count to
+  // min_fraction: the decision of the full count, at a little over half its cost where no row
+  // has a pair (the seed's MPS levels: 1.7 fine SpMV-equivalents on level 0, session 13). One
+  // parallel region, each thread its static share: a region per slice cost a scheduler time
+  // slice each at 2 threads on the loaded machine. A piece adds its strong rows and its size to
+  // one counter in one atomic step, so that any reading of it bounds the full count from above.
+  constexpr index_t kPiece = 16384;
+  std::atomic<std::uint64_t> counted{0};  // strong rows << 32 | rows looked at
+  std::atomic<bool> refused{false};
+#pragma omp parallel if (n > detail::kParallelRows)
+  {
+    const std::int64_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const auto lo = static_cast<index_t>(n * t / nt), hi = static_cast<index_t>(n * (t + 1) / nt);
+    for (index_t p = lo; p < hi && !refused.load(std::memory_order_relaxed); p += kPiece) {
+      const index_t e = std::min(hi, p + kPiece);
+      std::uint64_t found = 0;
+      for (index_t i = p; i < e; ++i) {
+        strong_pair(a, i, s1[i], s2[i]);
+        found += s1[i] >= 0 ? 1 : 0;
+      }
+      const std::uint64_t now = counted.fetch_add(found << 32 | static_cast<std::uint64_t>(e - p)) +
+                                (found << 32 | static_cast<std::uint64_t>(e - p));
+      const auto strong = static_cast<index_t>(now >> 32), seen = static_cast<index_t>(now);
+      if (too_few(strong + (n - seen))) refused.store(true, std::memory_order_relaxed);
     }
-    strong_rows += found;
-    if (too_few(strong_rows + (n - hi))) return false;
   }
+  if (refused.load()) return false;
+  const auto strong_rows = static_cast<index_t>(counted.load() >> 32);  // every row looked at
+  if (too_few(strong_rows)) return false;
   // Links: mutual strong couplings within one block (a line never crosses a block, so that
   // the blocks of one colour stay independent). At most two per row. A link is mutual, so
   // every row of a unit of two rows or more has one.

@@ -195,13 +195,14 @@ TEST(LineSmoother, EarlyRefusalKeepsRowsAtTheDominanceBound) {
   EXPECT_EQ(s.lines.order.size(), 400u);
 }
 
-// find_lines counts the rows with a strong pair in slices and stops once the rows left cannot
-// bring the count to min_fraction (session 13). Here every row with a pair lies in the second
-// half (an isotropic block, then an anisotropic one of as many rows): at min_fraction 0.5 the
-// count reaches its bound only with the last slice, and the lines must be found; above it, not.
-TEST(LineSmoother, StrongRowsInTheLastSlicesStillCount) {
-  const pamg::CsrMatrix iso = pamg::gallery::poisson2d(20, 20, 1.0);
-  const pamg::CsrMatrix aniso = pamg::gallery::poisson2d(40, 10, 1e-2);
+// find_lines counts the rows with a strong pair in pieces of 16384 rows and stops once the rows
+// not yet looked at cannot bring the count to min_fraction (session 13). Here every row with a
+// pair but four lies in the second half (an isotropic block, then an anisotropic one of as many
+// rows, 80000 rows in all: several pieces, and two threads' shares): at min_fraction 0.5 the count
+// reaches its bound only with the last pieces, and the lines must be found; above it, not.
+TEST(LineSmoother, StrongRowsInTheLastPiecesStillCount) {
+  const pamg::CsrMatrix iso = pamg::gallery::poisson2d(200, 200, 1.0);
+  const pamg::CsrMatrix aniso = pamg::gallery::poisson2d(400, 100, 1e-2);
   pamg::CsrMatrix a;
   a.rows = a.cols = iso.rows + aniso.rows;
   for (const pamg::CsrMatrix* part : {&iso, &aniso}) {
@@ -214,10 +215,20 @@ TEST(LineSmoother, StrongRowsInTheLastSlicesStillCount) {
       a.row_ptr.push_back(static_cast<pamg::offset_t>(a.col.size()));
     }
   }
-  pamg::SmootherBlocks sb = pamg::color_blocks(a.view(), 16384);
-  ASSERT_TRUE(pamg::find_lines(a.view(), sb, 0.5));
-  EXPECT_EQ(sb.lines.unit_ptr.size(), 400u + 10u + 1u);  // 400 single rows, 10 lines of 40
-  pamg::SmootherBlocks s = pamg::color_blocks(a.view(), 16384);
-  EXPECT_FALSE(pamg::find_lines(a.view(), s, 0.51));
-  EXPECT_FALSE(s.has_lines());
+  const int threads = omp_get_max_threads();
+  for (int t : {1, 2}) {
+    omp_set_num_threads(t);
+    pamg::SmootherBlocks sb = pamg::color_blocks(a.view(), 16384);
+    ASSERT_TRUE(pamg::find_lines(a.view(), sb, 0.5)) << t << " threads";
+    std::size_t in_lines = 0;
+    for (std::size_t u = 0; u + 1 < sb.lines.unit_ptr.size(); ++u) {
+      const auto size = sb.lines.unit_ptr[u + 1] - sb.lines.unit_ptr[u];
+      in_lines += size >= 2 ? static_cast<std::size_t>(size) : 0;
+    }
+    EXPECT_EQ(in_lines, static_cast<std::size_t>(aniso.rows));
+    pamg::SmootherBlocks s = pamg::color_blocks(a.view(), 16384);
+    EXPECT_FALSE(pamg::find_lines(a.view(), s, 0.51)) << t << " threads";
+    EXPECT_FALSE(s.has_lines());
+  }
+  omp_set_num_threads(threads);
 }
