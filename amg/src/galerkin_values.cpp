@@ -117,13 +117,14 @@ UpperArrays& thread_upper() {
 
 ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
                            std::span<const index_t> members_ptr, std::span<const index_t> members,
-                           bool try_pattern, CsrMatrix& coarse, std::span<float> val32,
-                           std::span<double> inv_diag, const SmootherBlocks* blocks,
-                           RestrictedUpper* upper, HugeVector<std::uint32_t>* ranges) {
+                           bool try_pattern, CsrMatrix& coarse, std::span<unsigned char> changed,
+                           std::span<float> val32, std::span<double> inv_diag,
+                           const SmootherBlocks* blocks, RestrictedUpper* upper,
+                           HugeVector<std::uint32_t>* ranges) {
   ValuesPass out;
   const index_t nc = static_cast<index_t>(members_ptr.size()) - 1;
-  if (!try_pattern || coarse.rows != nc) {
-    out.pattern_held = false;
+  if (!try_pattern || coarse.rows != nc || changed.size() != static_cast<std::size_t>(nc)) {
+    out.pattern_held = out.pattern_tried = false;
     out.fits_float = level_values(a, val32, inv_diag);
     return out;
   }
@@ -131,6 +132,7 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
   const index_t* col = a.col.data();
   const double* val = a.val.data();
   const index_t* agg = aggregate.data();
+  unsigned char* row_changed = changed.data();
   float* v32 = val32.empty() ? nullptr : val32.data();
   double* inv = inv_diag.data();
   const offset_t* crp = coarse.row_ptr.data();
@@ -158,7 +160,8 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
   const index_t* rank = order.rank.data();
   const index_t* color = order.color.data();
   offset_t* urp = fuse ? upper->row_ptr.data() : nullptr;
-  bool fits = true, held = true, positive = true, colours = true;
+  bool fits = true, positive = true, colours = true;
+  index_t rows_changed = 0;
   // The fine rows left out of every aggregate: their float copy and 1/a_ii only (and the
   // colouring's test: their entries couple blocks too).
 #pragma omp parallel for schedule(static) reduction(&& : fits, colours) if (a.rows > kParallelRows)
@@ -167,7 +170,8 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
       fits = fine_row(rp, col, val, i, v32, inv) && fits;
       if (fuse) colours = row_keeps_colours(rp, col, i, order, fr) && colours;
     }
-#pragma omp parallel reduction(&& : fits, held, positive, colours) if (nc > kParallelRows)
+#pragma omp parallel reduction(&& : fits, positive, colours) reduction(+ : rows_changed) \
+    if (nc > kParallelRows)
   {
     std::vector<offset_t>& where_vec = where_array(nc);
     offset_t* where = where_vec.data();
@@ -183,10 +187,11 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
     for (index_t ic = 0; ic < nc; ++ic) {
       if (first_row < 0) first_row = ic;
       const offset_t cs = crp[ic], ce = crp[ic + 1];
-      if (held) {
-        hit.assign(static_cast<std::size_t>(ce - cs), 0);
-        for (offset_t p = cs; p < ce; ++p) where[ccol[p]] = p, cval[p] = 0.0;
-      }
+      // Row by row: a row whose pattern changed is rebuilt after the pass (patch_rows); the
+      // others keep theirs, with the values summed here.
+      bool held = true;
+      hit.assign(static_cast<std::size_t>(ce - cs), 0);
+      for (offset_t p = cs; p < ce; ++p) where[ccol[p]] = p, cval[p] = 0.0;
       const std::size_t upper_start = ucol.size();
       for (index_t m = members_ptr[ic]; m < members_ptr[ic + 1]; ++m) {
         const index_t i = members[m];
@@ -245,11 +250,14 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
         if (fr != nullptr) range.store(fr, i);
       }
       if (fuse) urp[ic + 1] = static_cast<offset_t>(ucol.size() - upper_start);
-      if (!held) continue;
-      offset_t touched = 0;
-      for (offset_t p = cs; p < ce; ++p) touched += hit[p - cs];
-      if (touched != ce - cs) {  // an entry without a term: galerkin() would not create it
-        held = false;
+      if (held) {
+        offset_t touched = 0;
+        for (offset_t p = cs; p < ce; ++p) touched += hit[p - cs];
+        held = touched == ce - cs;  // else an entry without a term: galerkin() would not make it
+      }
+      row_changed[ic] = held ? 0 : 1;
+      if (!held) {
+        ++rows_changed;
         continue;
       }
       bool diag = false;
@@ -275,7 +283,8 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
       }
     }
   }
-  out.pattern_held = held;
+  out.pattern_held = rows_changed == 0;
+  out.rows_changed = rows_changed;
   out.positive_diagonal = positive;
   out.fits_float = fits;
   out.blocks_held = fuse && colours;

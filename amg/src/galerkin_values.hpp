@@ -15,8 +15,10 @@ namespace pamg::detail {
 
 // What one pass over a level found.
 struct ValuesPass {
+  bool pattern_tried = true;      // coarse was a pattern of as many rows as aggregates
   bool pattern_held = true;       // coarse's pattern was P^T A P's: its values are new
-  bool positive_diagonal = true;  // every coarse row's diagonal > 0 (when pattern_held)
+  index_t rows_changed = 0;       // the coarse rows whose pattern was not (when tried)
+  bool positive_diagonal = true;  // every held coarse row's diagonal > 0 (when tried)
   bool fits_float = true;         // every value of the fine level is 0 or a normal float
   // With blocks and upper given: the blocks' colouring still separates every pair of blocks the
   // fine level couples, and upper is restricted_upper(a, val32, blocks, members) (built when
@@ -30,8 +32,11 @@ struct ValuesPass {
 // empty, its values in single precision into val32 (a.nnz() entries); with try_pattern, the
 // Galerkin sums P^T A P written in place into coarse's values when coarse's pattern is theirs
 // (no entry missing, none left without a contribution: galerkin()'s pattern exactly), each sum in
-// galerkin()'s order (fine row, then fine column), so the values are galerkin()'s bitwise. When
-// the pattern did not hold, coarse's values are garbage: the caller builds it with galerkin().
+// galerkin()'s order (fine row, then fine column), so the values are galerkin()'s bitwise. Row by
+// row: changed (one entry per coarse row) says 1 where a row's pattern did not hold, and there
+// coarse's values are garbage: the caller rebuilds those rows (patch_rows, galerkin_patch.hpp).
+// Not tried (coarse not of nc rows, or changed not of nc entries): the caller builds coarse with
+// galerkin().
 // blocks, upper (both or neither; with try_pattern only): the smoother's blocks of the last
 // K-cycle and the storage of the restricted upper part (KCycleParts), which the same loop fills
 // in restricted_upper()'s order, so that it is restricted_upper()'s bitwise; the entries that
@@ -40,8 +45,9 @@ struct ValuesPass {
 // of each entry (valid where upper_built).
 ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
                            std::span<const index_t> members_ptr, std::span<const index_t> members,
-                           bool try_pattern, CsrMatrix& coarse, std::span<float> val32,
-                           std::span<double> inv_diag, const SmootherBlocks* blocks = nullptr,
+                           bool try_pattern, CsrMatrix& coarse, std::span<unsigned char> changed,
+                           std::span<float> val32, std::span<double> inv_diag,
+                           const SmootherBlocks* blocks = nullptr,
                            RestrictedUpper* upper = nullptr,
                            HugeVector<std::uint32_t>* ranges = nullptr);
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 
+#include "galerkin_patch.hpp"
 #include "galerkin_values.hpp"
 #include "hierarchy_detail.hpp"
 #include "large_arrays.hpp"
@@ -140,9 +141,12 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool k
   const index_t coarsest_rows = levels_.back().a.rows;  // before the remap
   const bool single = params_.single_precision_cycle;
   std::vector<index_t> map(old_row.begin(), old_row.end()), next;
+  std::vector<unsigned char> changed;
+  coarse_spare_.resize(static_cast<std::size_t>(num_levels()));
   // Per level: the aggregates carried over (unless the rows are the old ones: then they are),
-  // then one pass over the level for its float copy, 1/a_ii and the coarse values in place on
-  // the coarse pattern of the last step; galerkin() only where that pattern no longer holds.
+  // the last step's coarse pattern renumbered as the coarse rows were, then one pass over the
+  // level for its float copy, 1/a_ii and the coarse values in place on that pattern; the coarse
+  // rows whose pattern changed are then rebuilt alone (galerkin_patch.hpp).
   auto values = [&](Level& l) {
     l.inv_diag.resize(static_cast<std::size_t>(l.a.rows));
     l.val32.resize(single ? static_cast<std::size_t>(l.a.nnz()) : 0);
@@ -150,7 +154,9 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool k
   for (int k = 0; k + 1 < num_levels(); ++k) {
     Level& l = levels_[k];
     Level& c = levels_[k + 1];
+    CsrMatrix& spare = coarse_spare_[static_cast<std::size_t>(k) + 1];
     const CsrView view = l.a.view();
+    bool try_pattern = same_rows;
     if (!same_rows) {
       // The composed aggregates as one pass: a single Galerkin sum instead of one per pass.
       Aggregates agg = carry(view, map, l.to_coarse, params_.aggregation, next);
@@ -162,6 +168,7 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool k
       for (std::size_t q = 0; same_rows && q < next.size(); ++q)
         same_rows = next[q] == static_cast<index_t>(q);
       map.swap(next);
+      try_pattern = same_rows || detail::renumber_pattern(map, c.a, spare);
       timer.done("remap", k);
     }
     values(l);
@@ -170,20 +177,29 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool k
                       k < static_cast<int>(parts->upper.size());
     if (fuse && parts->first_ranges.size() <= static_cast<std::size_t>(k))
       parts->first_ranges.resize(static_cast<std::size_t>(k) + 1);
+    changed.resize(static_cast<std::size_t>(l.to_coarse.count));
     const detail::ValuesPass pass = detail::galerkin_values(
-        view, l.to_coarse.aggregate, l.members_ptr, l.members, same_rows, c.a, l.val32,
-        l.inv_diag, fuse ? &parts->blocks[k] : nullptr, fuse ? &parts->upper[k] : nullptr,
-        fuse ? &parts->first_ranges[k] : nullptr);
+        view, l.to_coarse.aggregate, l.members_ptr, l.members, try_pattern, c.a, changed,
+        l.val32, l.inv_diag, fuse ? &parts->blocks[k] : nullptr,
+        fuse ? &parts->upper[k] : nullptr, fuse ? &parts->first_ranges[k] : nullptr);
     if (!pass.fits_float) l.val32.clear();
     if (parts != nullptr) mark_parts(*parts, k, pass);
-    if (pass.pattern_held) {
+    // The profile tells which: values on the kept pattern, some rows rebuilt, or a new pattern.
+    const char* phase = "galerkin_values";
+    if (pass.pattern_tried) {
       if (!pass.positive_diagonal) return false;
+      if (!pass.pattern_held) {
+        phase = "galerkin_patch";
+        if (!detail::patch_rows(view, l.to_coarse.aggregate, l.members_ptr, l.members, changed,
+                                c.a, spare))
+          return false;
+      }
     } else {
+      phase = "galerkin";
       c.a = galerkin(view, l.to_coarse);
       if (!detail::has_positive_diagonal(c.a)) return false;
     }
-    // The profile tells which: values on the kept pattern, or a new one.
-    timer.done(pass.pattern_held ? "galerkin_values" : "galerkin", k);
+    timer.done(phase, k);
   }
   Level& last = levels_.back();
   if (parts != nullptr) mark_parts(*parts, num_levels() - 1, detail::ValuesPass{});

@@ -93,6 +93,9 @@ class Hierarchy {
   // remap(): the finest matrix of the step before last, whose arrays the next remap validates
   // the new matrix into (one pass for the checks and the copy) before swapping it in.
   CsrMatrix spare_;
+  // remap(): per coarse level, the arrays its renumbered or mended pattern is built into before
+  // being swapped in (galerkin_patch.hpp): no new pages while the level does not grow.
+  std::vector<CsrMatrix> coarse_spare_;
   std::unique_ptr<DirectSolver> coarse_;
   bool symmetric_ = false;
   HierarchyInfo info_;
