@@ -52,8 +52,10 @@ class Hierarchy {
   // new rows may join; then the same on every coarser level with the coarse rows, the coarse
   // values recomputed on the way down. The number of levels stays. An identity map onto a matrix
   // of the same size keeps every aggregate, as refresh() does, but sums each coarse level in one
-  // pass over the composed aggregates, on the last coarse pattern where it still holds: the
-  // values of galerkin() on Level::to_coarse, a fresh setup's to rounding (galerkin_values.hpp).
+  // pass over the composed aggregates, on the last coarse pattern (renumbered with the coarse
+  // rows) where it still holds, the coarse rows whose pattern changed rebuilt alone: galerkin()
+  // on Level::to_coarse bit for bit, a fresh setup's to rounding (galerkin_values.hpp,
+  // galerkin_patch.hpp).
   // Throws pamg::Error for a bad map or matrix (the hierarchy is then unchanged). Returns false when a carried coarse matrix lost its positive diagonal or a
   // coarse level its last row: the hierarchy is then unusable until a new setup.
   // keep_coarse_factor: when the coarsest level keeps its rows (the same count, none added or
