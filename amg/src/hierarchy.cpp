@@ -8,6 +8,7 @@
 
 #include "hierarchy_detail.hpp"
 #include "large_arrays.hpp"
+#include "level_values_row.hpp"
 #include "matrix_survey.hpp"
 #include "pamg/coarse_numbering.hpp"
 #include "pamg/error.hpp"
@@ -23,8 +24,8 @@ void Hierarchy::check_params(const HierarchyParams& p) {
     throw Error("hierarchy: coarse_size and coarse_nonzeros must be >= 1");
 }
 
-bool Hierarchy::checked_symmetry(const CsrView& a, bool validated,
-                                 std::optional<bool> tested) const {
+bool Hierarchy::checked_symmetry(const CsrView& a, bool validated, std::optional<bool> tested,
+                                 detail::FinestValues* values) const {
   switch (params_.symmetry) {
     case Symmetry::symmetric:
     case Symmetry::nonsymmetric:
@@ -37,37 +38,44 @@ bool Hierarchy::checked_symmetry(const CsrView& a, bool validated,
     return *tested;
   }
   if (validated) return is_symmetric(a);
-  return detail::survey_matrix(a, true).symmetric;  // validation and test in one pass
+  // Validation, test and (with values) level 0's 1/a_ii and float copy in one pass.
+  return detail::survey_matrix(a, true, values).symmetric;
 }
 
 Hierarchy::Hierarchy(const CsrView& a, const HierarchyParams& p, bool validated,
-                     std::optional<bool> tested_symmetry)
+                     std::optional<bool> tested_symmetry, detail::FinestValues* finest)
     : params_(p) {
   check_params(p);
   std::vector<SetupPhase> profile;
   detail::PhaseTimer timer(profile);
-  symmetric_ = checked_symmetry(a, validated, tested_symmetry);
+  detail::FinestValues own;  // made by this validation's survey, when it makes one
+  own.single = p.single_precision_cycle;
+  if (finest == nullptr || !finest->ready) finest = &own;
+  symmetric_ = checked_symmetry(a, validated, tested_symmetry, &own);
   timer.done("validate", -1);  // with the symmetry test when both were needed
   levels_.emplace_back();
   levels_[0].a = copy(a);
   timer.done("copy", -1);
-  build(profile);
+  build(profile, finest);
 }
 
 Hierarchy::Hierarchy(CsrMatrix&& a, const HierarchyParams& p, bool validated,
-                     std::optional<bool> tested_symmetry)
+                     std::optional<bool> tested_symmetry, detail::FinestValues* finest)
     : params_(p) {
   levels_.emplace_back();
   levels_[0].a = std::move(a);  // first, so that A is consumed whatever is thrown below
   check_params(p);
   std::vector<SetupPhase> profile;
   detail::PhaseTimer timer(profile);
-  symmetric_ = checked_symmetry(levels_[0].a.view(), validated, tested_symmetry);
+  detail::FinestValues own;
+  own.single = p.single_precision_cycle;
+  if (finest == nullptr || !finest->ready) finest = &own;
+  symmetric_ = checked_symmetry(levels_[0].a.view(), validated, tested_symmetry, &own);
   timer.done("validate", -1);  // with the symmetry test when both were needed
-  build(profile);
+  build(profile, finest);
 }
 
-void Hierarchy::build(std::vector<SetupPhase>& profile) {
+void Hierarchy::build(std::vector<SetupPhase>& profile, detail::FinestValues* finest) {
   const HierarchyParams& p = params_;
   detail::PhaseTimer timer(profile);
   // Aggregate level by level until the coarse size is reached or coarsening stalls.
@@ -131,7 +139,16 @@ void Hierarchy::build(std::vector<SetupPhase>& profile) {
     levels_.back().a = std::move(current);
   }
   for (int k = 0; k < num_levels(); ++k) {
-    finish_level(levels_[k]);
+    // Level 0's values from the survey when it made them for this precision (session 13: the
+    // survey reads every entry anyway; 1/a_ii and the float copy were a second pass over A).
+    if (k == 0 && finest != nullptr && finest->ready &&
+        finest->single == p.single_precision_cycle) {
+      levels_[0].inv_diag = std::move(finest->inv_diag);
+      levels_[0].val32 = std::move(finest->val32);
+      finish_aggregates(levels_[0]);
+    } else {
+      finish_level(levels_[k]);
+    }
     timer.done("finish", k);
   }
   // The coarsest level is factorised, unless it is the finest level left unaggregated because
@@ -144,12 +161,16 @@ void Hierarchy::build(std::vector<SetupPhase>& profile) {
 }
 
 void Hierarchy::finish_level(Level& l) {
+  finish_values(l);
+  finish_aggregates(l);
+}
+
+void Hierarchy::finish_values(Level& l) {
   const CsrMatrix& a = l.a;
   detail::assign_large(l.inv_diag, a.rows, 0.0);
   // 1/a_ii and the float copy in one pass over the entries (two passes before: 0.5-1 fine
   // SpMV-equivalents more on the seed's 10^6 matrix). The float copy only where every entry is
-  // a normal float: a matrix scaled beyond float's range keeps the double cycle rather than
-  // overflowing or flushing entries to zero.
+  // a normal float (detail::level_row_values).
   const bool single = params_.single_precision_cycle;
   l.val32.clear();
   if (single) detail::assign_large(l.val32, a.val.size(), 0.0f);
@@ -157,22 +178,15 @@ void Hierarchy::finish_level(Level& l) {
   const index_t* col = a.col.data();
   const double* val = a.val.data();
   double* inv = l.inv_diag.data();
-  float* v32 = l.val32.data();
+  float* v32 = single ? l.val32.data() : nullptr;
   bool fits = true;
 #pragma omp parallel for schedule(static) reduction(&& : fits) if (a.rows > detail::kParallelRows)
-  for (index_t i = 0; i < a.rows; ++i) {
-    bool row_fits = true;
-    for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
-      if (col[k] == i) inv[i] = 1.0 / val[k];
-      if (single) {
-        const double v = std::abs(val[k]);
-        row_fits &= v == 0.0 || (v >= 1e-30 && v <= 1e30);
-        v32[k] = static_cast<float>(val[k]);
-      }
-    }
-    fits = fits && row_fits;
-  }
+  for (index_t i = 0; i < a.rows; ++i) fits = detail::level_row_values(rp, col, val, i, inv, v32) && fits;
   if (!fits) l.val32.clear();
+}
+
+void Hierarchy::finish_aggregates(Level& l) {
+  const CsrMatrix& a = l.a;
   if (l.passes.empty()) return;
   // Composed from the first two passes directly (no copy of the first: 4 MB at 10^6 rows).
   Aggregates agg = l.passes.size() == 1 ? l.passes[0] : compose(l.passes[0], l.passes[1]);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "large_arrays.hpp"
+#include "level_values_row.hpp"
 #include "matrix_survey.hpp"
 #include "pamg/csr.hpp"
 #include "pamg/error.hpp"
@@ -109,10 +110,13 @@ bool row_ok(const CsrView& a, const CsrRequirements& need, index_t i, offset_t n
 // MatrixSurvey; with test_symmetry, the symmetry test of is_symmetric (described there). Without
 // Check the matrix must be valid; with it, rows are walked for symmetry only once validated, and
 // row pointers of rows not yet validated are clamped into [0, nnz], so that a bad matrix is
-// reported, never read outside its arrays. Returns the first bad row (a.rows when none).
+// reported, never read outside its arrays. With Check and inv (v32 optional), each validated
+// row's 1/a_ii and float copy as Hierarchy::finish_level makes them, while the row is in cache
+// (fits: every value fits a float). Returns the first bad row (a.rows when none).
 template <bool Check>
 index_t survey_pass(const CsrView& a, bool test_symmetry, double rel_tol,
-                    detail::MatrixSurvey& out) {
+                    detail::MatrixSurvey& out, double* inv = nullptr, float* v32 = nullptr,
+                    bool* fits_float = nullptr) {
   const index_t n = a.rows;
   const offset_t nnz = a.row_ptr[n];
   const offset_t* rp = a.row_ptr.data();
@@ -131,8 +135,9 @@ index_t survey_pass(const CsrView& a, bool test_symmetry, double rel_tol,
   double diag_lo = out.diag_lo, diag_hi = out.diag_hi, row_lo = out.row_lo, row_hi = out.row_hi;
   bool sym = test_symmetry;
   offset_t cross_upper = 0, cross_lower = 0;
+  bool fits = true;
 #pragma omp parallel reduction(min : first_bad, diag_lo, row_lo) reduction(max : diag_hi, row_hi) \
-    reduction(&& : sym) reduction(+ : cross_upper, cross_lower) if (n > kParallelRows)
+    reduction(&& : sym, fits) reduction(+ : cross_upper, cross_lower) if (n > kParallelRows)
   {
     sym = test_symmetry;  // a reduction's private copy starts at true, not at the shared value
     index_t lo = 0, hi = n;
@@ -161,6 +166,7 @@ index_t survey_pass(const CsrView& a, bool test_symmetry, double rel_tol,
         diag_hi = std::max(diag_hi, d);
         row_lo = std::min(row_lo, big);
         row_hi = std::max(row_hi, big);
+        if (inv != nullptr) fits = detail::level_row_values(rp, col, val, i, inv, v32) && fits;
       }
       if (!sym) {
         if constexpr (Check) continue;
@@ -209,6 +215,7 @@ index_t survey_pass(const CsrView& a, bool test_symmetry, double rel_tol,
   out.row_hi = row_hi;
   out.symmetry_tested = test_symmetry;
   out.symmetric = test_symmetry && sym && cross_upper == cross_lower;
+  if (fits_float != nullptr) *fits_float = fits;
   return first_bad;
 }
 
@@ -274,12 +281,27 @@ void validate_into(const CsrView& a, CsrMatrix& out) {
   if (first_bad < a.rows) throw_row_problem(a, need, first_bad);
 }
 
-MatrixSurvey survey_matrix(const CsrView& a, bool test_symmetry) {
+MatrixSurvey survey_matrix(const CsrView& a, bool test_symmetry, FinestValues* values) {
   const CsrRequirements need{};
   check_shape(a, need);
   MatrixSurvey s;
-  const index_t first_bad = survey_pass<true>(a, test_symmetry, 1e-12, s);
+  double* inv = nullptr;
+  float* v32 = nullptr;
+  if (values != nullptr) {
+    values->ready = false;
+    resize_large(values->inv_diag, static_cast<std::size_t>(a.rows));
+    values->val32.clear();
+    if (values->single) resize_large(values->val32, a.val.size());
+    inv = values->inv_diag.data();
+    v32 = values->single ? values->val32.data() : nullptr;
+  }
+  bool fits = true;
+  const index_t first_bad = survey_pass<true>(a, test_symmetry, 1e-12, s, inv, v32, &fits);
   if (first_bad < a.rows) throw_row_problem(a, need, first_bad);
+  if (values != nullptr) {
+    if (!fits) values->val32.clear();
+    values->ready = true;
+  }
   return s;
 }
 

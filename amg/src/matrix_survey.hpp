@@ -6,6 +6,7 @@
 // each row once for all three.
 #include <limits>
 
+#include "level_values_row.hpp"
 #include "pamg/csr.hpp"
 
 namespace pamg::detail {
@@ -20,8 +21,10 @@ struct MatrixSurvey {
 };
 
 // validate(a) with the default requirements (throws its messages), the ranges above and, when
-// test_symmetry, is_symmetric(a) -- the same answers as the three separate passes.
-MatrixSurvey survey_matrix(const CsrView& a, bool test_symmetry);
+// test_symmetry, is_symmetric(a) -- the same answers as the three separate passes. With values,
+// also a's 1/a_ii and (values->single) float copy, those of Hierarchy::finish_level bitwise, in
+// the same pass (values->ready afterwards; its arrays are reused when large enough).
+MatrixSurvey survey_matrix(const CsrView& a, bool test_symmetry, FinestValues* values = nullptr);
 
 // validate(a) with the default requirements (throws its messages) and out = a, in one pass over
 // the rows (each row copied while it is in cache from its checks): Hierarchy::remap validates

@@ -186,13 +186,18 @@ struct Solver::Impl {
     // One pass over A for its validation, the equilibration test and, when the hierarchy would
     // test it, the symmetry (handed to the hierarchy below unless A is scaled).
     std::optional<bool> tested;
+    // For PA-AMG the same pass makes the finest level's 1/a_ii and float copy (Level::inv_diag,
+    // val32), which the hierarchy takes over unless A is scaled (then they are not its values).
+    detail::FinestValues finest;
+    finest.single = params.hierarchy.single_precision_cycle;
+    const bool amg = params.preconditioner == PrecondKind::pa_amg;
     if (params.equilibration != Equilibration::none) {
       const detail::MatrixSurvey survey = detail::survey_matrix(
-          m_in, params.preconditioner == PrecondKind::pa_amg &&
-                    params.hierarchy.symmetry == Symmetry::automatic);
+          m_in, amg && params.hierarchy.symmetry == Symmetry::automatic, amg ? &finest : nullptr);
       eq = detail::choose_equilibration(m_in, survey, params.equilibration,
                                         params.equilibration_range);
       if (survey.symmetry_tested && !eq.active()) tested = survey.symmetric;
+      if (eq.active()) finest = {};  // the scaled matrix's are made by the hierarchy
     }
     // Validated above and not scaled: the hierarchy need not check it again.
     bool validated = params.equilibration != Equilibration::none;
@@ -220,9 +225,9 @@ struct Solver::Impl {
         const long long faults_before = detail::page_faults();
         const double cpu_before = detail::process_cpu_seconds();
         // A handed over becomes the finest level itself: no copy of the largest matrix.
-        hierarchy = owned
-                        ? std::make_unique<Hierarchy>(std::move(*owned), hp, validated, tested)
-                        : std::make_unique<Hierarchy>(m, hp, validated, tested);
+        hierarchy = owned ? std::make_unique<Hierarchy>(std::move(*owned), hp, validated, tested,
+                                                        &finest)
+                          : std::make_unique<Hierarchy>(m, hp, validated, tested, &finest);
         auto cycle = std::make_unique<KCycle>(*hierarchy, resolve_cycle(*hierarchy));
         const std::vector<SetupPhase> cycle_profile = cycle->build_profile();
         precond = std::move(cycle);

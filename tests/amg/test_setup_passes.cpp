@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <string>
 #include <vector>
@@ -201,4 +202,83 @@ TEST(SetupPasses, OnePassChecksAgreeWithTheSeparateOnes) {
       }
     }
   omp_set_num_threads(1);
+}
+
+namespace {
+
+// Level 0's 1/a_ii and float copy bitwise (two empty float copies are equal).
+void expect_same_finest_values(const pamg::Hierarchy& got, const pamg::Hierarchy& want,
+                               const std::string& what) {
+  const pamg::Level& g = got.level(0);
+  const pamg::Level& w = want.level(0);
+  ASSERT_EQ(g.inv_diag.size(), w.inv_diag.size()) << what;
+  EXPECT_EQ(std::memcmp(g.inv_diag.data(), w.inv_diag.data(), w.inv_diag.size() * sizeof(double)), 0)
+      << what;
+  ASSERT_EQ(g.val32.size(), w.val32.size()) << what;
+  EXPECT_EQ(std::memcmp(g.val32.data(), w.val32.data(), w.val32.size() * sizeof(float)), 0) << what;
+}
+
+}  // namespace
+
+TEST(SetupPasses, SurveyMakesTheFinestValuesOfFinishLevel) {
+  // Unvalidated, of unknown symmetry, the hierarchy's one survey pass also makes level 0's
+  // 1/a_ii and float copy; told that A is validated it tests the symmetry alone and makes them
+  // in finish_level's own pass. Both bitwise the same, at 1 and 2 threads: symmetric and not,
+  // single and double precision, and with an entry that no float holds (then no float copy).
+  pamg::CsrMatrix tiny = random_symmetric(60000, 9);
+  for (pamg::offset_t k = tiny.row_ptr[45000];; ++k)  // the second thread's rows
+    if (tiny.col[k] != 45000) {
+      tiny.val[k] = -1e-35;  // a denormal as a float
+      break;
+    }
+  struct Case {
+    std::string name;
+    pamg::CsrMatrix a;
+    bool single;
+    bool float_copy;  // the expected outcome
+  };
+  std::vector<Case> cases;
+  cases.push_back({"symmetric", random_symmetric(60000, 7), true, true});
+  cases.push_back({"symmetric, double cycle", random_symmetric(60000, 7), false, false});
+  cases.push_back({"convection-diffusion", pamg::gallery::convection_diffusion2d(250, 250, 30.0),
+                   true, true});
+  cases.push_back({"an entry below float's range", std::move(tiny), true, false});
+  for (const Case& c : cases)
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      pamg::HierarchyParams p;
+      p.single_precision_cycle = c.single;
+      const pamg::Hierarchy surveyed(c.a.view(), p);
+      const pamg::Hierarchy finished(c.a.view(), p, /*validated=*/true);
+      const std::string what = c.name + ", " + std::to_string(threads) + " threads";
+      EXPECT_EQ(surveyed.level(0).val32.empty(), !c.float_copy) << what;
+      EXPECT_EQ(surveyed.level(0).inv_diag.size(), static_cast<std::size_t>(c.a.rows)) << what;
+      expect_same_finest_values(surveyed, finished, what);
+      pamg::CsrMatrix moved = c.a;  // the hand-over constructor's survey too
+      expect_same_finest_values(pamg::Hierarchy(std::move(moved), p), finished, what + ", moved");
+    }
+  omp_set_num_threads(1);
+}
+
+TEST(SetupPasses, SolverWithTheSurveysFinestValuesSolvesBitwiseTheSame) {
+  // pamg::Solver hands its survey's level-0 values to the hierarchy (equilibration automatic,
+  // not scaled); with equilibration none there is no survey and finish_level makes them. The
+  // solves are the same bitwise: iterations, residual and x.
+  const pamg::CsrMatrix a = random_symmetric(60000, 13);
+  std::vector<double> b(a.rows, 1.0);
+  std::vector<std::vector<double>> x;
+  std::vector<pamg::SolveReport> reports;
+  for (auto eq : {pamg::Equilibration::automatic, pamg::Equilibration::none}) {
+    pamg::Params params;
+    params.preconditioner = pamg::PrecondKind::pa_amg;
+    params.equilibration = eq;
+    pamg::Solver s(a.view(), params);
+    ASSERT_EQ(s.equilibration(), pamg::Equilibration::none);  // a unit-scale diagonal
+    x.emplace_back(a.rows, 0.0);
+    reports.push_back(s.solve(b, x.back()));
+  }
+  ASSERT_TRUE(reports[0].converged);
+  EXPECT_EQ(reports[0].iterations, reports[1].iterations);
+  EXPECT_EQ(reports[0].relative_residual, reports[1].relative_residual);
+  EXPECT_EQ(std::memcmp(x[0].data(), x[1].data(), x[0].size() * sizeof(double)), 0);
 }

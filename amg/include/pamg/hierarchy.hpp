@@ -17,6 +17,9 @@
 namespace pamg {
 
 struct KCycleParts;  // cycle_kernels.hpp
+namespace detail {
+struct FinestValues;  // private (amg/src/level_values_row.hpp)
+}
 
 struct Level {
   CsrMatrix a;
@@ -35,13 +38,17 @@ class Hierarchy {
   // validated here. Symmetry: HierarchyParams::symmetry; when automatic, tested_symmetry (the
   // caller's is_symmetric(a), e.g. pamg::Solver's, found in its validation pass) or tested here,
   // in one pass with the validation when both are needed.
+  // finest (pamg::Solver's, private): the finest level's 1/a_ii and float copy, made by the
+  // caller's survey of exactly this A; taken over (moved from) when ready, instead of a pass.
   Hierarchy(const CsrView& a, const HierarchyParams& p, bool validated = false,
-            std::optional<bool> tested_symmetry = std::nullopt);
+            std::optional<bool> tested_symmetry = std::nullopt,
+            detail::FinestValues* finest = nullptr);
   // Takes A over as the finest level (Hierarchy h(std::move(a), p)): no copy of the largest
   // matrix, so a caller that does not need A back saves its size at the setup's peak. A is
   // consumed even when the constructor throws (it is validated after the move).
   Hierarchy(CsrMatrix&& a, const HierarchyParams& p, bool validated = false,
-            std::optional<bool> tested_symmetry = std::nullopt);
+            std::optional<bool> tested_symmetry = std::nullopt,
+            detail::FinestValues* finest = nullptr);
   // Same aggregates, new values: A must have the size of the matrix of the setup.
   void refresh(const CsrView& a);
   // A matrix whose rows continue those of the last setup, refresh or remap, renumbered, with
@@ -79,10 +86,15 @@ class Hierarchy {
   static void check_params(const HierarchyParams& p);
   // Validates the finest matrix (unless validated) and returns its symmetry: the caller's word
   // (HierarchyParams::symmetry), else `tested`, else tested here (one pass with the validation).
-  bool checked_symmetry(const CsrView& a, bool validated, std::optional<bool> tested = {}) const;
+  // values (optional): filled by that pass when it is a survey (detail::survey_matrix).
+  bool checked_symmetry(const CsrView& a, bool validated, std::optional<bool> tested = {},
+                        detail::FinestValues* values = nullptr) const;
   // Everything after the finest level is in place: aggregation, Galerkin, coarse factorisation.
-  void build(std::vector<SetupPhase>& profile);
+  // finest: level 0's values when already made (ready), else made by finish_level.
+  void build(std::vector<SetupPhase>& profile, detail::FinestValues* finest = nullptr);
   void finish_level(Level& l);
+  void finish_values(Level& l);      // inv_diag and val32
+  void finish_aggregates(Level& l);  // to_coarse, members_ptr, members
   void update_info();
   // false: a coarse diagonal lost (refresh throws). keep_coarse_factor as in remap().
   // symmetric: checked_symmetry(a, ...) of the validated A.
