@@ -181,7 +181,8 @@ void Hierarchy::finish_values(Level& l) {
   float* v32 = single ? l.val32.data() : nullptr;
   bool fits = true;
 #pragma omp parallel for schedule(static) reduction(&& : fits) if (a.rows > detail::kParallelRows)
-  for (index_t i = 0; i < a.rows; ++i) fits = detail::level_row_values(rp, col, val, i, inv, v32) && fits;
+  for (index_t i = 0; i < a.rows; ++i)
+    fits = detail::level_row_values(rp, col, val, i, inv, v32) && fits;
   if (!fits) l.val32.clear();
 }
 
