@@ -159,11 +159,14 @@ int main(int argc, char** argv) {
           }
           for (int pass = 0; pass < 2; ++pass) {
             const bool first = pass == 0;
+            // The blocks Hierarchy::build pairs the pass in (coarse levels: pairing_block_rows).
+            pamg::AggregationParams q = p;
+            if (k > 0) q.block_rows = pamg::pairing_block_rows(view.rows, p.block_rows);
             const Timing tm = best_of(
                 repeats,
                 [&] {
-                  return quality ? pamg::quality_aggregation(view, p, first, true, sums)
-                                 : pamg::pairwise_aggregation(view, p, first, true);
+                  return quality ? pamg::quality_aggregation(view, q, first, true, sums)
+                                 : pamg::pairwise_aggregation(view, q, first, true);
                 },
                 agg);
             report(kind.c_str(), t, k, pass, view, tm, agg);

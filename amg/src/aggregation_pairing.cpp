@@ -210,6 +210,18 @@ index_t pair_block(const CsrView& s, double strength, const std::vector<char>& e
 
 }  // namespace
 
+index_t pairing_block_rows(index_t rows, index_t block_rows) {
+  // 16 384: on the seed's level 0 blocks of this size cost 2 iterations (11 against 9, docs/
+  // solver.md, "Setup, fifth round"); on its coarse levels, where one block of 65 536 rows was
+  // the whole level (one thread pairing 63 000 rows while the other waited), the iterations
+  // stayed (solver log, "Session 13: the setup at 2 threads (par13)").
+  constexpr index_t kMinBlockRows = 16384;
+  if (block_rows <= 0 || rows <= detail::kParallelRows ||
+      static_cast<long long>(rows) >= 3LL * block_rows)
+    return block_rows;
+  return std::min(block_rows, std::max(kMinBlockRows, rows / 4));
+}
+
 namespace detail {
 
 std::vector<index_t> starts_from_crossing(std::span<index_t> step, index_t block_rows) {

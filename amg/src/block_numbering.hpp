@@ -7,22 +7,20 @@
 #include <vector>
 
 #include "pamg/aggregation.hpp"
-#include "parallel.hpp"
 
 namespace pamg::detail {
 
-// starts[b] .. starts[b + 1]: the rows of block b (pairing_block_starts).
+// starts[b] .. starts[b + 1]: the rows of block b (pairing_block_starts). One thread: an
+// addition per row (0.3-0.7 ms for the seed's 10^6 rows), where a parallel region of its own
+// cost a scheduler time slice whenever the other thread had been descheduled (25-35 ms at load
+// 15, session 13's probe: more than the whole pass's serial part).
 inline void number_block_aggregates(std::vector<index_t>& counts,
                                     const std::vector<index_t>& starts, Aggregates& out) {
   const auto nblocks = static_cast<index_t>(counts.size()) - 1;
-  const auto n = static_cast<std::ptrdiff_t>(out.aggregate.size());
   for (index_t b = 0; b < nblocks; ++b) counts[b + 1] += counts[b];
-  if (nblocks > 1) {
-#pragma omp parallel for schedule(dynamic, 1) if (n > kParallelRows)
-    for (index_t b = 1; b < nblocks; ++b)
-      for (index_t i = starts[b]; i < starts[b + 1]; ++i)
-        if (out.aggregate[i] >= 0) out.aggregate[i] += counts[b];
-  }
+  for (index_t b = 1; b < nblocks; ++b)
+    for (index_t i = starts[b]; i < starts[b + 1]; ++i)
+      if (out.aggregate[i] >= 0) out.aggregate[i] += counts[b];
   out.count = counts[nblocks];
 }
 

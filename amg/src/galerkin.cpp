@@ -265,9 +265,12 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
   c.rows = c.cols = nc;
   c.row_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
   offset_t* len = c.row_ptr.data() + 1;
+  // Parallel by the fine rows, whose entries are the work (a coarse row costs the entries of
+  // its members' rows): by the coarse rows, the product of a 63 000-row level into 32 000 pairs
+  // ran on one thread (session 13; the result does not depend on the thread count either way).
   int nthreads = 1;
 #ifdef _OPENMP
-  if (nc > detail::kParallelRows) nthreads = omp_get_max_threads();
+  if (a.rows > detail::kParallelRows && nc > 1) nthreads = omp_get_max_threads();
 #endif
   // The fine entries bound the coarse entries: arrays reserved at the fine nnz (address space,
   // advised for huge pages, touched only as filled) never move. Thread 0 builds straight into

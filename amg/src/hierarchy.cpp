@@ -93,23 +93,27 @@ void Hierarchy::build(std::vector<SetupPhase>& profile) {
     if (quality && p.aggregation.exact_quality && p.aggregation.passes > 1)
       exact.emplace(view, symmetric_, row_sums);
     for (int pass = 0; pass < p.aggregation.passes; ++pass) {
+      // A coarse level's pass in four blocks where block_rows would give it fewer than three
+      // (pairing_block_rows: by its rows, never the thread count), so that two threads share it.
+      AggregationParams agg = p.aggregation;
+      if (k > 0) agg.block_rows = pairing_block_rows(view.rows, agg.block_rows);
       if (quality) {
         QualityLevel level;
         if (exact && pass > 0) level = exact->level(passes);
-        passes.push_back(quality_aggregation(view, p.aggregation, pass == 0, symmetric_, row_sums,
+        passes.push_back(quality_aggregation(view, agg, pass == 0, symmetric_, row_sums,
                                              exact && pass > 0 ? &level : nullptr));
         // A later exact pass that pairs little is the check at work (lines of 4 rejected).
         if (!(exact && pass > 0) &&
             passes.back().count * p.aggregation.quality_min_ratio > view.rows) {
           // Shown in the setup profile (pamg-solve -v) under its own name.
           timer.done("quality_too_few_pairs", k);
-          passes.back() = pairwise_aggregation(view, p.aggregation, pass == 0, symmetric_);
+          passes.back() = pairwise_aggregation(view, agg, pass == 0, symmetric_);
           quality = false;
         } else if (pass + 1 < p.aggregation.passes) {
           row_sums = aggregate_sums(passes.back(), row_sums);
         }
       } else {
-        passes.push_back(pairwise_aggregation(view, p.aggregation, pass == 0, symmetric_));
+        passes.push_back(pairwise_aggregation(view, agg, pass == 0, symmetric_));
       }
       timer.done("aggregation", k);
       current = galerkin(view, passes.back());

@@ -208,6 +208,48 @@ TEST(Aggregation, BlockCutsFallBetweenGridLines) {
             (std::vector<pamg::index_t>{0, a.rows}));
 }
 
+// Builds the hierarchy of a at 1 and 2 threads and expects every level's aggregates and matrix
+// bit for bit the same, with at least 3 levels; returns the 1-thread one.
+pamg::Hierarchy expect_same_hierarchy_at_one_and_two_threads(const pamg::CsrMatrix& a,
+                                                             const pamg::HierarchyParams& p) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  pamg::Hierarchy one(a.view(), p);
+  omp_set_num_threads(2);
+  const pamg::Hierarchy two(a.view(), p);
+  omp_set_num_threads(saved);
+  EXPECT_EQ(one.num_levels(), two.num_levels());
+  EXPECT_GE(one.num_levels(), 3);
+  for (int k = 0; k < std::min(one.num_levels(), two.num_levels()); ++k) {
+    EXPECT_EQ(one.level(k).to_coarse.aggregate, two.level(k).to_coarse.aggregate) << "level " << k;
+    EXPECT_EQ(one.level(k).a.col, two.level(k).a.col) << "level " << k;
+    EXPECT_EQ(one.level(k).a.val, two.level(k).a.val) << "level " << k;
+  }
+  return one;
+}
+
+TEST(Aggregation, CoarseLevelsUnderThreeBlocksPairInFour) {
+  // pairing_block_rows, the coarse levels' block size: a pass past the parallel threshold that
+  // block_rows would cut into fewer than three blocks pairs in four (a quarter of the rows, at
+  // least 16 384), so a coarse level does not pair on one thread; below the threshold, or in
+  // three blocks or more, block_rows itself. It knows the rows and block_rows, not the threads.
+  EXPECT_EQ(pamg::pairing_block_rows(63000, 65536), 16384);    // the seed's level 2
+  EXPECT_EQ(pamg::pairing_block_rows(126000, 65536), 31500);   // its level 1, second pass
+  EXPECT_EQ(pamg::pairing_block_rows(251000, 65536), 65536);   // four blocks already
+  EXPECT_EQ(pamg::pairing_block_rows(1000000, 65536), 65536);
+  EXPECT_EQ(pamg::pairing_block_rows(40000, 65536), 65536);    // serial below kParallelRows
+  EXPECT_EQ(pamg::pairing_block_rows(100000, 0), 0);           // 0: the sequential pairing
+  EXPECT_EQ(pamg::pairing_block_rows(100000, 8000), 8000);     // never larger than asked
+  // A hierarchy whose level 1 (about 75 000 rows) falls under the rule: every level's
+  // aggregates and matrices the same at 1 and 2 threads.
+  const pamg::CsrMatrix a = pamg::gallery::perturbed_poisson2d(550, 550, 0.4, 5);
+  const pamg::HierarchyParams p;
+  const pamg::Hierarchy one = expect_same_hierarchy_at_one_and_two_threads(a, p);
+  const pamg::index_t level1 = one.level(1).a.rows;
+  ASSERT_GT(level1, 50000);
+  ASSERT_LT(pamg::pairing_block_rows(level1, p.aggregation.block_rows), p.aggregation.block_rows);
+}
+
 TEST(Aggregation, BlocksPairAGridAsTheSequentialPairingDoes) {
   // Each block counts its couplings to later blocks, as the sequential pairing sees them when
   // it reaches the block; with the cuts between grid lines the first pass on a 5-point grid is
@@ -230,17 +272,5 @@ TEST(Aggregation, DefaultHierarchyIsTheSameAtOneAndTwoThreads) {
   pamg::HierarchyParams p;
   ASSERT_GT(p.aggregation.block_rows, 0);
   ASSERT_GT(a.rows, 2 * p.aggregation.block_rows);
-  const int saved = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const pamg::Hierarchy one(a.view(), p);
-  omp_set_num_threads(2);
-  const pamg::Hierarchy two(a.view(), p);
-  omp_set_num_threads(saved);
-  ASSERT_EQ(one.num_levels(), two.num_levels());
-  ASSERT_GE(one.num_levels(), 3);
-  for (int k = 0; k < one.num_levels(); ++k) {
-    EXPECT_EQ(one.level(k).to_coarse.aggregate, two.level(k).to_coarse.aggregate) << "level " << k;
-    EXPECT_EQ(one.level(k).a.col, two.level(k).a.col) << "level " << k;
-    EXPECT_EQ(one.level(k).a.val, two.level(k).a.val) << "level " << k;
-  }
+  expect_same_hierarchy_at_one_and_two_threads(a, p);
 }

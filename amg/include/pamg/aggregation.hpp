@@ -26,6 +26,15 @@ struct Aggregates {
 Aggregates pairwise_aggregation(const CsrView& a, const AggregationParams& p,
                                 bool exclude_dominant, bool symmetric);
 
+// The block size Hierarchy::build pairs a coarse level's pass of `rows` rows in: block_rows,
+// except where block_rows would cut it into fewer than three blocks and it is large enough for
+// a parallel pass (more than detail::kParallelRows rows, parallel.hpp): there a quarter of the
+// rows, at least 16 384 (never more than block_rows), so that the coarse levels pair in four
+// blocks on two threads instead of one or two. The finest level keeps block_rows (at 10^5 rows
+// four blocks there changed 8 of the suite's 24 iteration counts, session 13). It depends on
+// the rows and block_rows alone, never on the thread count. block_rows <= 0: returned as it is.
+index_t pairing_block_rows(index_t rows, index_t block_rows);
+
 // The row blocks of the parallel pairing (AggregationParams::block_rows): starts[b] is the first
 // row of block b, starts.back() = rows. block_rows = 0 or >= rows: one block. Otherwise each cut
 // is placed within block_rows / 4 of its multiple of block_rows where the fewest entries of S
