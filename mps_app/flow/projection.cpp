@@ -39,6 +39,9 @@ FlowSolver<D>::FlowSolver(const pp::Walls<D>& walls, const FlowParams<D>& params
   if (!(params.dt > 0.0)) throw Error("flow: dt must be positive");
   if (!(params.rho > 0.0) || !(params.nu >= 0.0)) throw Error("flow: rho > 0 and nu >= 0 required");
   check_stabilisation(params.pressure_keep, params.pressure_stabilisation);
+  if (!(params.pressure_keep_distance >= 0.0 && params.pressure_keep_distance <= 100.0))
+    throw Error("flow: pressure_keep_distance must be in [0, 100] (l0), got " +
+                std::to_string(params.pressure_keep_distance));
   mirrors_.set_line_of_sight(params.line_of_sight);
   reset_particles(std::move(x), std::move(u));
   if (!(params.density_relaxation >= 0.0 && params.density_relaxation <= 1.0))
@@ -165,9 +168,29 @@ FlowStepInfo FlowSolver<D>::step() {
     gradp_old.assign(all.size(), Vec<D>::Zero());
     pp::lsmps_gradient<D>(nbr, c, pall, gradp_old);
     if (P.pressure_stabilisation > 0.0) pn_all = pall;
-    for (std::size_t i = 0; i < un; ++i)
-      if (prescribed_.empty() || !prescribed_[i]) ustar[i] -= (P.pressure_keep * dt / P.rho) * gradp_old[i];
+    keep_ = flow::pressure_keep_field<D>(walls, mirrors, x_, P.pressure_keep_rows, P.pressure_keep,
+                                         P.pressure_keep_distance * l0);
+    std::vector<Vec<D>> grad_kept;  // grad(theta p^n) of the per-row field, mirrors with their source's theta
+    if (!keep_.empty()) {
+      std::vector<double> kept(all.size());
+      for (std::size_t j = 0; j < all.size(); ++j)
+        kept[j] = keep_[j < un ? j : static_cast<std::size_t>(mirrors[j - un].source)] * pall[j];
+      grad_kept.assign(all.size(), Vec<D>::Zero());
+      pp::lsmps_gradient<D>(nbr, c, kept, grad_kept);
+      info.kept_rows = std::count_if(keep_.begin(), keep_.end(), [](double k) { return k < 1.0; });
+    }
+    for (std::size_t i = 0; i < un; ++i) {
+      if (!prescribed_.empty() && prescribed_[i]) continue;
+      if (keep_.empty())
+        ustar[i] -= (P.pressure_keep * dt / P.rho) * gradp_old[i];
+      else
+        ustar[i] -= (dt / P.rho) * grad_kept[i];
+    }
+  } else {
+    keep_.clear();
   }
+  // theta of row i (the scalar unless a per-row field is asked for).
+  const auto theta = [&](std::size_t i) { return keep_.empty() ? P.pressure_keep : keep_[i]; };
   if (P.nu > 0.0) {
     // Per component: u_m = f u_s + b. No-slip: f = -1, b = 2 u_w. Slip: the diagonal of the
     // reflection (exact for walls along the axes; the off-diagonal coupling is dropped).
@@ -232,7 +255,7 @@ FlowStepInfo FlowSolver<D>::step() {
       if (surface_[si] && outward[si].norm() > 0.0) depth_force = std::max(0.0, -P.gravity.dot(outward[si].normalized()));
       rhs[si] = sol[si] = P.rho * depth_force * 0.5 * l0;
       if (!surface_[si] && !outlet_p_.empty()) rhs[si] = sol[si] = outlet_p_[si];
-      if (P.incremental) rhs[si] = sol[si] = rhs[si] - P.pressure_keep * p_[si];  // the increment to the fixed value
+      if (P.incremental) rhs[si] = sol[si] = rhs[si] - theta(si) * p_[si];  // the increment to the fixed value
       continue;
     }
     double div = 0.0;
@@ -276,7 +299,8 @@ FlowStepInfo FlowSolver<D>::step() {
     // The increment's mirrors are plain Neumann: the hydrostatic part is in p^n. Consistent: they
     // carry the share 1 - theta of p^n's mirror constants that the fixed point's phi is of p.
     b[m] = P.incremental ? 0.0 : P.rho * P.gravity.dot(mirrors[m].position - x_[static_cast<std::size_t>(mirrors[m].source)]);
-    if (P.incremental && P.consistent_increment) b[m] = (1.0 - P.pressure_keep) * mirror_constant[m];
+    if (P.incremental && P.consistent_increment)
+      b[m] = (1.0 - theta(static_cast<std::size_t>(mirrors[m].source))) * mirror_constant[m];
   }
   if (!P.incremental && P.wall_pressure == WallPressure::viscous && P.nu > 0.0 &&
       P.wall_bc == pp::VelocityBc::no_slip) {
@@ -300,7 +324,7 @@ FlowStepInfo FlowSolver<D>::step() {
   info.ppe_iterations = rep.iterations;
   const std::vector<double> phi = sol;
   if (P.incremental)
-    for (std::size_t i = 0; i < un; ++i) p_[i] = P.pressure_keep * p_[i] + phi[i];
+    for (std::size_t i = 0; i < un; ++i) p_[i] = theta(i) * p_[i] + phi[i];
   else
     p_ = sol;
   info.ppe_seconds = since(t_ppe);

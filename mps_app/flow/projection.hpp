@@ -24,6 +24,7 @@
 #include "pamg/backend.hpp"
 #include "pamg/particles/lsmps.hpp"
 #include "pamg/particles/mirrors.hpp"
+#include "flow/keep_rows.hpp"
 #include "flow/wall_pressure.hpp"
 
 namespace pamg::mps {
@@ -91,6 +92,16 @@ struct FlowParams {
                                  // minus the divergence of the gradient damping the pressure
                                  // modes that cut neighbourhoods leave (docs/tank.md, session 10).
                                  // In [0, 1]
+  KeepRows pressure_keep_rows = KeepRows::all;  // incremental only: where pressure_keep applies
+                                 // (flow/keep_rows.hpp): every row (all, the step as before), or
+                                 // only the rows near the (moving) walls, theta = 1 elsewhere. Then
+                                 // the predictor takes grad(theta p^n) of the field theta_j p^n_j
+                                 // (not theta_i grad p^n: at the fixed point phi = (1 - theta) p, so
+                                 // grad phi + grad(theta p) = grad p whatever theta's jumps), and the
+                                 // stabilising term is dt/rho (L - D G)((1 - theta) p): only where
+                                 // theta < 1 and next to it (docs/tank.md, session 13)
+  double pressure_keep_distance = 0.0;  // those rows: within this many l0 of the walls; 0: every row
+                                 // that sees one of their mirrors (within the radius). >= 0
   bool consistent_increment = false;  // incremental only: the increment's mirrors carry (1 - theta)
                                  // of p^n's mirror constants (hydrostatic and viscous wall terms)
                                  // instead of plain Neumann ones. At the fixed point phi =
@@ -134,6 +145,7 @@ struct FlowStepInfo {
   double viscous_seconds = 0.0;  // setup + solves
   double ppe_seconds = 0.0;
   double seconds = 0.0;          // the whole step
+  long long kept_rows = 0;       // rows whose theta is below 1 (FlowParams::pressure_keep_rows)
 };
 
 template <int D>
@@ -156,6 +168,9 @@ class FlowSolver {
   // The PPE rows the diagonal guard replaced in the last step (particle indices).
   const std::vector<index_t>& guarded() const { return guarded_; }
   const FlowParams<D>& params() const { return params_; }
+  // The last step's theta per row (FlowParams::pressure_keep_rows); empty when it is the scalar
+  // pressure_keep in every row.
+  const std::vector<double>& pressure_keep_field() const { return keep_; }
   // The kept pressure fraction and the stabilisation of the steps from now on (a continuation:
   // converge with a strong damping, then weaken it from that state); checked as by the
   // constructor (pamg::Error when out of range).
@@ -193,7 +208,7 @@ class FlowSolver {
   particles::MirrorWalls<D> mirrors_;
   FlowParams<D> params_;
   std::vector<Vec<D>> x_, u_, ustar_, xstar_;
-  std::vector<double> p_, outlet_p_;
+  std::vector<double> p_, outlet_p_, keep_;
   std::vector<std::uint8_t> surface_, prescribed_, outlet_;
   double n0_ = 0.0, lambda0_ = 0.0;
   std::vector<index_t> guarded_;

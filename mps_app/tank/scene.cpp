@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/toml_scene.hpp"
+#include "flow/keep_rows.hpp"
 #include "pamg/backend.hpp"
 #include "pamg/error.hpp"
 
@@ -140,6 +141,10 @@ void Scene::validate() const {
   if (qs_stabilisation_form != "laplacian" && qs_stabilisation_form != "difference")
     throw Error("tank: quasi_static.stabilisation_form = '" + qs_stabilisation_form +
                 "' is not one of laplacian, difference");
+  flow::keep_rows_from(qs_pressure_keep_rows, "tank: quasi_static.pressure_keep_rows");
+  require(qs_pressure_keep_distance >= 0 && qs_pressure_keep_distance <= 100, "quasi_static.pressure_keep_distance",
+          qs_pressure_keep_distance, "[0, 100] l0");
+  require(qs_modes >= 0 && qs_modes <= 500, "quasi_static.modes", qs_modes, "0 to 500");
   require(vtu_per_revolution >= 0 && vtu_per_revolution <= 1000, "output.vtu_per_revolution",
           vtu_per_revolution, "0 to 1000");
   // The thinnest gap must hold fluid particles: between the blade tip and the baffles.
@@ -210,6 +215,9 @@ Scene from_toml(TomlScene& t) {
   t.read("quasi_static", "stabilisation", s.qs_stabilisation);
   t.read("quasi_static", "stabilisation_rows", s.qs_stabilisation_rows);
   t.read("quasi_static", "stabilisation_form", s.qs_stabilisation_form);
+  t.read("quasi_static", "pressure_keep_rows", s.qs_pressure_keep_rows);
+  t.read("quasi_static", "pressure_keep_distance", s.qs_pressure_keep_distance);
+  t.read("quasi_static", "modes", s.qs_modes);
   t.read("output", "vtu_per_revolution", s.vtu_per_revolution);
   t.finish();
   try {

@@ -114,6 +114,14 @@ struct Scene {
   double qs_stabilisation = 0.0;
   std::string qs_stabilisation_rows = "all";
   std::string qs_stabilisation_form = "laplacian";  // "difference": epsilon (L - D G) p^n
+  // Session 13 (FlowParams::pressure_keep_rows, flow/keep_rows.hpp): where pressure_keep applies:
+  // "all" rows (the default), or only the rows within pressure_keep_distance l0 (0: every row that
+  // sees one of their mirrors) of the impeller ("moving_walls") or of any wall ("walls"), theta = 1
+  // elsewhere. modes: Arnoldi steps on the frozen step's linear part after each angle's march
+  // (tank/frozen_modes.hpp: where the slowest modes sit; 0: none).
+  std::string qs_pressure_keep_rows = "all";
+  double qs_pressure_keep_distance = 0.0;
+  int qs_modes = 0;
   // [output]
   int vtu_per_revolution = 4;  // VTU frames per revolution, 0 = none
 
