@@ -22,6 +22,7 @@
 #include "pamg/particles/output.hpp"
 #include "tank/balance.hpp"
 #include "tank/control_torque.hpp"
+#include "tank/quasi_static_modes.hpp"
 #include "tank/quasi_static_summary.hpp"
 #include "tank/stop_rule.hpp"
 
@@ -103,6 +104,8 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
     fp.pressure_stabilisation = s.qs_stabilisation;
     fp.stabilisation_interior = s.qs_stabilisation_rows == "interior";
     fp.stabilisation_difference = s.qs_stabilisation_form == "difference";
+    fp.pressure_keep_rows = flow::keep_rows_from(s.qs_pressure_keep_rows, "quasi_static.pressure_keep_rows");
+    fp.pressure_keep_distance = s.qs_pressure_keep_distance;
     fp.shifting = 0.0;
     fp.density_relaxation = 0.0;
     fp.dt = s.qs_dt * st.spacing * st.spacing / fp.nu;
@@ -171,6 +174,10 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
       }
       a.steps = n;
       if (first && n == 1) tot.memory.after_first_step = peak_rss_bytes();
+      if (n == 1 && o.progress && s.qs_pressure_keep_rows != "all")
+        std::fprintf(stderr, "tank quasi-static: pressure_keep %.4g in %lld of %zu rows (%s within %.3g l0), 1 elsewhere\n",
+                     s.qs_pressure_keep, fi.step.kept_rows, layout.size(), s.qs_pressure_keep_rows.c_str(),
+                     s.qs_pressure_keep_distance);
       ++tot.steps;
       tot.step_seconds += fi.step.seconds;
       tot.pressure_seconds += fi.step.ppe_seconds;
@@ -262,6 +269,15 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
       for (std::size_t i = 0; i < du_prev.size(); ++i)
         ch << layout[i][0] << ',' << layout[i][1] << ',' << layout[i][2] << ',' << du_prev[i][0] << ','
            << du_prev[i][1] << ',' << du_prev[i][2] << ',' << dp_prev[i] << '\n';
+    }
+    if (s.qs_modes > 0 && !du_prev.empty() && tot.signal == 0) {
+      // Where the slowest modes sit (tank/quasi_static_modes.hpp); the solver's state is spent.
+      std::vector<double> start(4 * layout.size());
+      for (std::size_t i = 0; i < layout.size(); ++i) {
+        for (int c = 0; c < 3; ++c) start[4 * i + c] = du_prev[i][c];
+        start[4 * i + 3] = dp_prev[i];
+      }
+      write_quasi_static_modes(s, st, solver, layout, weight, start, k, o.out, o.progress);
     }
     if (o.progress)
       std::fprintf(stderr, "tank quasi-static: angle %.2f deg %s after %d steps (%.1f s): drive torque %.5g N m "
