@@ -137,16 +137,21 @@ TEST(FrozenModes, KeptRowsDefaultAndThetaOneAreTheSameStep) {
   EXPECT_NE(scalar, plain);
 }
 
-// theta = 1's unstable modes on the 10 x 10 box: nearly all pressure, all of it within 2 l0 of a
-// wall, but only half of it within 2 l0 of the rotor (the rest at the box's still walls).
-TEST(FrozenModes, UnstableModesSitAtTheWallsNotOnlyAtTheRotor) {
+// theta = 1's unstable modes on the 10 x 10 box: nearly all pressure, and not concentrated at the
+// rotor: their share within 2 l0 of it (0.51) is close to the share of the rows there (36 of 84,
+// 0.43), within 1 l0 0.28 against 16 of 84 (0.19). (Every row of this small box is within 2 l0 of
+// some wall, so "at the walls" is all the box can say; the tank: docs/tank.md, session 13.)
+TEST(FrozenModes, UnstableModesAreNotConcentratedAtTheRotor) {
   const StirredBox box(10, 1.6);
   const auto u = unstable_modes(box);
-  print_unstable(10, u, rows_within(box));
+  const auto rows = rows_within(box);
+  print_unstable(10, u, rows);
+  const double n = static_cast<double>(box.x.size());
   EXPECT_GT(u.count, 0);
   EXPECT_GT(u.pressure, 0.9);
-  EXPECT_GT(u.wall[1], 0.95);  // within 2 l0 of some wall
-  EXPECT_LT(u.rotor[1], 0.7);  // but not of the rotor alone (0.51)
+  EXPECT_GT(u.wall[1], 0.95);               // within 2 l0 of some wall
+  EXPECT_LT(u.rotor[1], 1.5 * rows[1] / n);  // the rotor's share about its rows' share
+  EXPECT_LT(u.rotor[0], 2.0 * rows[0] / n);
 }
 
 // theta < 1 only in the rows near the rotor does not remove the box's unstable eigenvalues: in the
