@@ -59,6 +59,7 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
     csv << t << ',' << rev << ',' << tq.drive << ',' << tq.drive_pressure << ',' << tq.drive_viscous << ','
         << tq.power_number << '\n';
     csv.flush();  // an interrupted run keeps what it computed
+    if (o.after_step) o.after_step(n, st);
     steady.add(rev, tq.drive);
     if (s.vtu_per_revolution > 0 && n % std::max(1, st.steps_per_revolution / s.vtu_per_revolution) == 0) {
       pp::ParticleSet<3> frame;
@@ -107,7 +108,10 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
       {"spacing", st.spacing},
       {"dt", st.dt},
       {"threads", omp_get_max_threads()},
-      {"cycle_coefficients", s.cycle_coefficients}};
+      {"cycle_coefficients", s.cycle_coefficients},
+      {"incremental_pressure", s.incremental_pressure},
+      {"pressure_keep", s.pressure_keep},
+      {"source_mean", s.source_mean}};
   if (o.checkpoints) o.checkpoints->annotate(j, r);
   std::ofstream(o.out + "/summary.json") << j.dump(2) << "\n";
   // The last field, for the pictures (scripts/plot_tank.py) and restarts.

@@ -20,6 +20,7 @@
 #include "tank/checkpoint.hpp"
 #include "tank/diagnostics.hpp"
 #include "tank/driver.hpp"
+#include "tank/moving_control.hpp"
 #include "tank/quasi_static.hpp"
 
 namespace pamg::mps::tank {
@@ -27,10 +28,18 @@ namespace pamg::mps::tank {
 namespace {
 constexpr const char* kRingHeader =
     "step,revolutions,band,uniform,band_wide,uniform_wide,in_solid,crossed,pushed,density_error";
+// moving.csv, one row per step (the driver's n, as torque.csv's rows): the step's solves, how
+// much the pressure moved (dp_max = max |p^{n+1} - p^n| per particle, p_max = max |p|), and the
+// control cylinders' torque route with the convective flux and the angular momentum inside
+// (tank/moving_control.hpp).
+constexpr const char* kMovingHeader =
+    "step,revolutions,pressure_iterations,viscous_iterations,dp_max,p_max,control_torque_1,control_torque_2,"
+    "convective_1,convective_2,angular_momentum_1,angular_momentum_2";
 
-// ring.csv for a run whose next row is step `first` (0: fresh; a resume keeps the rows of the
-// steps before its checkpoint and drops the ones a killed run wrote after it).
-void open_ring_csv(std::ofstream& ring, const std::string& path, long first) {
+// A per-step CSV (ring.csv, moving.csv) for a run whose next row is step `first` (0 or 1: fresh;
+// a resume keeps the rows of the steps before its checkpoint and drops the ones a killed run
+// wrote after it).
+void open_step_csv(std::ofstream& ring, const std::string& path, const char* header, long first) {
   std::vector<std::string> kept;
   if (first > 0) {
     std::ifstream in(path);
@@ -44,7 +53,7 @@ void open_ring_csv(std::ofstream& ring, const std::string& path, long first) {
   }
   ring.open(path, std::ios::trunc);
   if (!ring) throw Error("tank: cannot write '" + path + "'");
-  ring << kRingHeader << '\n';
+  ring << header << '\n';
   for (const auto& l : kept) ring << l << '\n';
 }
 }  // namespace
@@ -118,6 +127,8 @@ flow::FlowParams<3> flow_params(const Scene& s, const TankState& st) {
   fp.tolerance = s.tolerance;
   fp.fixed_cycle_coefficients = s.cycle_coefficients == "fixed";
   fp.incremental = s.incremental_pressure;
+  fp.pressure_keep = s.pressure_keep;  // 1 unless the moving run asks for theta (the quasi-static run sets its own)
+  fp.remove_source_mean = s.source_mean == "removed";
   if (s.top == Top::slip)
     throw Error("tank: geometry.top = 'slip' needs a slip condition on one polygon; the flow solver applies one "
                 "condition to every wall today: use 'lid'");
@@ -180,10 +191,24 @@ void run(const Scene& s, const RunOptions& o) {
   }
   std::vector<pp::Vec<3>> x_last = st.position;
   double angle_last = g.impeller_angle;
+  flow::FlowStepInfo last_info;
+  double dp_max = 0.0, p_max = 0.0;
+  std::ofstream moving;
+  moving.precision(10);
+  RunOptions ro = o;
+  ro.after_step = [&](long n, const TankState& state) {
+    if (!moving.is_open()) open_step_csv(moving, o.out + "/moving.csv", kMovingHeader, n);
+    const auto c = moving_control(s, state);
+    moving << n << ',' << n * state.dt * s.speed << ',' << last_info.ppe_iterations << ','
+           << last_info.viscous_iterations << ',' << dp_max << ',' << p_max << ',' << c[0].stress.drive << ','
+           << c[1].stress.drive << ',' << c[0].convective << ',' << c[1].convective << ',' << c[0].angular_momentum
+           << ',' << c[1].angular_momentum << '\n';
+    moving.flush();
+  };
   const FlowStep step = [&](TankState& state, double dt) {
     if (step_no < 0) {
       step_no = std::lround(solver.time() / dt);
-      open_ring_csv(ring, o.out + "/ring.csv", step_no);
+      open_step_csv(ring, o.out + "/ring.csv", kRingHeader, step_no);
       x_last = solver.positions();  // a resumed run's first row counts no crossings
       angle_last = state.geometry.impeller_angle;
     }
@@ -204,8 +229,15 @@ void run(const Scene& s, const RunOptions& o) {
     const long in_band = band.count(x), in_wide = wide.count(x);
     x_last = x;
     angle_last = state.geometry.impeller_angle;
+    const std::vector<double> p_before = solver.pressures();
     const auto info = solver.step();
     degenerate += info.guarded;
+    last_info = info;
+    dp_max = p_max = 0.0;
+    for (std::size_t i = 0; i < p_before.size(); ++i) {
+      dp_max = std::max(dp_max, std::abs(solver.pressures()[i] - p_before[i]));
+      p_max = std::max(p_max, std::abs(solver.pressures()[i]));
+    }
     ring << step_no << ',' << step_no * dt * s.speed << ',' << in_band << ',' << band.uniform_count(state.spacing) << ','
          << in_wide << ',' << wide.uniform_count(state.spacing)
          << ',' << in_solid << ',' << crossed << ',' << moved << ',' << info.density_error << '\n';
@@ -216,7 +248,7 @@ void run(const Scene& s, const RunOptions& o) {
     state.pressure = solver.pressures();
     return StepReport{info.ppe_iterations, info.ppe_seconds, info.viscous_iterations, info.viscous_seconds};
   };
-  const auto r = drive(s, st, step, o);
+  const auto r = drive(s, st, step, ro);
   if (o.progress)
     std::fprintf(stderr, "tank: %s after %.3g revolutions (%ld steps, %.1f s): Np %.4g, Np Re %.4g (Kp ~ 70); "
                  "%ld particle moves back into the liquid, %ld particle-steps with a guarded PPE row\n",

@@ -5,6 +5,7 @@
 // The flow is issue 9's incompressible LSMPS step (mps_app/flow/FlowSolver: implicit viscosity
 // and pressure projection through pamg::Backend, no-slip mirror walls with the impeller's
 // velocity); this file sets it up for the tank and drives it (tank/driver.hpp).
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,9 @@ struct RunOptions {
   // written as Matrix Market under out/systems/ (step_N_<system>.mtx and step_N_<system>_rhs.mtx),
   // to be solved again with other solvers (scripts/tank_compare_solvers.py).
   std::vector<long> dump_steps{};
+  // Called by drive() after step n's torque, with the state at t + dt (the impeller turned):
+  // the moving run writes moving.csv from it (tank/moving_control.hpp). None when empty.
+  std::function<void(long n, const TankState& state)> after_step{};
 };
 
 // Writes tank.obj and tank_walls.vtu under out, runs the flow until the torque is steady or the

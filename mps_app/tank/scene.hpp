@@ -64,6 +64,15 @@ struct Scene {
   // The flow solver's incremental pressure correction (flow/projection.hpp FlowParams::incremental):
   // the plain projection carries half a broadside plate's torque; the incremental one was not steady in the tank (docs/tank.md).
   bool incremental_pressure = false;
+  // Session 13 (FlowParams::pressure_keep, theta, in the moving run): the incremental step keeps
+  // theta p^n, the weak stabilisation that converges the frozen march (quasi_static.pressure_keep,
+  // docs/tank.md, session 12). 1 (the default): the step as before. < 1 needs
+  // incremental_pressure = true; the quasi-static run takes quasi_static.pressure_keep instead.
+  double pressure_keep = 1.0;
+  // Session 13 (FlowParams::remove_source_mean): "removed" gives the closed tank's PPE source zero
+  // mean, so that no net source drains into the pressure reference particle (whose neighbours sat
+  // 46 kPa above it at theta = 0.9 in the moving run); "kept" (the default): as before.
+  std::string source_mean = "kept";
   // What the run computes (solver.mode): "moving" turns the impeller through the liquid in time
   // (tank/run.hpp); "quasi_static" freezes it at a few angles over one symmetry period and
   // marches the incremental projection in pseudo-time to the steady Stokes flow there

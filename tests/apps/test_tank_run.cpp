@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "temp_dir.hpp"
 #include "pamg/error.hpp"
@@ -109,4 +110,50 @@ TEST(TankRun, DriverStopsOnASteadyTorqueAndWritesItsOutputs) {
   EXPECT_DOUBLE_EQ(j["pressure_iterations"].get<double>(), 3.0);
   EXPECT_DOUBLE_EQ(j["np_re"].get<double>(), r.power_number * s.reynolds);
   std::filesystem::remove_all(dir);
+}
+
+// Session 13: solver.pressure_keep reaches the moving run's flow step (FlowParams::pressure_keep;
+// 1 and the plain projection by default), and the run writes moving.csv, one row per step with
+// the control cylinders' route. Two incremental steps at theta = 1 and 0.9 from the same start
+// differ in their torque: theta is in the step, not only in the summary.
+TEST(TankRun, MovingPressureKeepReachesTheStepAndMovingCsvHasAStepARow) {
+  tank::Scene s;
+  s.particles = 2000;
+  s.revolutions = 0.07;  // 2 steps (29 a revolution): the first has p^n = 0, so theta enters in the second
+  s.vtu_per_revolution = 0;
+  {
+    tank::TankState st;
+    tank::prepare(s, st);
+    const auto fp = tank::flow_params(s, st);
+    EXPECT_FALSE(fp.incremental);
+    EXPECT_EQ(fp.pressure_keep, 1.0);
+    EXPECT_FALSE(fp.remove_source_mean);
+  }
+  s.incremental_pressure = true;
+  std::vector<double> torque;
+  for (const double theta : {1.0, 0.9}) {
+    s.pressure_keep = theta;
+    tank::TankState st;
+    tank::prepare(s, st);
+    EXPECT_EQ(tank::flow_params(s, st).pressure_keep, theta);
+    const auto dir = test_temp_dir("pamg_tank_theta_test");
+    std::filesystem::remove_all(dir);
+    tank::run(s, {dir.string(), false, false});
+    const auto j = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+    EXPECT_DOUBLE_EQ(j["pressure_keep"].get<double>(), theta);
+    EXPECT_TRUE(j["incremental_pressure"].get<bool>());
+    torque.push_back(j["torque"].get<double>());
+    std::ifstream csv(dir / "moving.csv");
+    std::string header;
+    std::getline(csv, header);
+    EXPECT_EQ(header.rfind("step,revolutions,pressure_iterations,viscous_iterations,dp_max,p_max,control_torque_1", 0), 0u)
+        << header;
+    long rows = 0;
+    for (std::string line; std::getline(csv, line);) ++rows;
+    EXPECT_EQ(rows, j["steps"].get<long>());
+    std::filesystem::remove_all(dir);
+  }
+  ASSERT_EQ(torque.size(), 2u);
+  EXPECT_TRUE(std::isfinite(torque[0]) && std::isfinite(torque[1]));
+  EXPECT_NE(torque[0], torque[1]);
 }

@@ -52,6 +52,9 @@ TEST(TankScene, CommittedFileIsTheDefaults) {
   EXPECT_EQ(s.top, tank::Top::lid);
   EXPECT_EQ(s.mode, d.mode);
   EXPECT_EQ(s.cycle_coefficients, d.cycle_coefficients);
+  EXPECT_EQ(s.incremental_pressure, d.incremental_pressure);
+  EXPECT_DOUBLE_EQ(s.pressure_keep, d.pressure_keep);
+  EXPECT_EQ(s.source_mean, d.source_mean);
   EXPECT_EQ(s.qs_angles, d.qs_angles);
   EXPECT_DOUBLE_EQ(s.qs_dt, d.qs_dt);
   EXPECT_EQ(s.qs_max_steps, d.qs_max_steps);
@@ -180,4 +183,29 @@ TEST(TankScene, CycleCoefficientsKeyIsReadAndABadValueRefused) {
   const std::string e = refusal("[solver]\ncycle_coefficients = \"linear\"\n");
   EXPECT_NE(e.find("solver.cycle_coefficients"), std::string::npos) << e;
   EXPECT_NE(e.find("linear"), std::string::npos) << e;
+}
+
+// Session 13: the moving run's theta (solver.pressure_keep). 1 by default (the step as before);
+// below 1 it needs the incremental step, and the quasi-static run has its own key.
+TEST(TankScene, MovingPressureKeepNeedsTheIncrementalStep) {
+  EXPECT_DOUBLE_EQ(tank::Scene{}.pressure_keep, 1.0);
+  const auto s = tank::parse_scene("[solver]\nincremental_pressure = true\npressure_keep = 0.97\n", "t.toml");
+  EXPECT_DOUBLE_EQ(s.pressure_keep, 0.97);
+  EXPECT_TRUE(s.incremental_pressure);
+  const std::string plain = refusal("[solver]\npressure_keep = 0.99\n");
+  EXPECT_NE(plain.find("solver.pressure_keep"), std::string::npos) << plain;
+  EXPECT_NE(plain.find("solver.incremental_pressure = true"), std::string::npos) << plain;
+  EXPECT_NE(plain.find("test.toml"), std::string::npos) << plain;
+  const std::string range = refusal("[solver]\nincremental_pressure = true\npressure_keep = 1.5\n");
+  EXPECT_NE(range.find("solver.pressure_keep"), std::string::npos) << range;
+  const std::string qs =
+      refusal("[solver]\nmode = \"quasi_static\"\nincremental_pressure = true\npressure_keep = 0.9\n");
+  EXPECT_NE(qs.find("quasi_static.pressure_keep"), std::string::npos) << qs;
+  // 1 is accepted without the incremental step: it is the plain projection's default.
+  EXPECT_EQ(refusal("[solver]\npressure_keep = 1.0\n"), "");
+  // The PPE source's mean (FlowParams::remove_source_mean): kept by default.
+  EXPECT_EQ(tank::Scene{}.source_mean, "kept");
+  EXPECT_EQ(tank::parse_scene("[solver]\nsource_mean = \"removed\"\n", "t.toml").source_mean, "removed");
+  const std::string mean = refusal("[solver]\nsource_mean = \"zero\"\n");
+  EXPECT_NE(mean.find("solver.source_mean"), std::string::npos) << mean;
 }
