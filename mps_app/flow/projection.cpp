@@ -291,15 +291,6 @@ FlowStepInfo FlowSolver<D>::step() {
   }
   CsrMatrix a = assemble_implicit(nbr, lap, n, images, 1.0, 0.0, fixed);
   add_image_constants(nbr, lap, n, b, 1.0, rhs, fixed);
-  if (P.remove_source_mean && info.surface == 0 && P.closed_volume) {
-    double mean = 0.0;
-    long long count = 0;
-    for (std::size_t i = 0; i < un; ++i)
-      if (!fixed[i]) mean += rhs[i], ++count;
-    if (count > 0) mean /= static_cast<double>(count);
-    for (std::size_t i = 0; i < un; ++i)
-      if (!fixed[i]) rhs[i] -= mean;
-  }
   if (observer_) observer_("pressure", a, rhs);
   ppe_solver_->setup(std::move(a));  // not needed after: no copy
   const auto rep = ppe_solver_->solve(rhs, sol);

@@ -114,14 +114,6 @@ struct FlowParams {
                                  // minus the divergence of the gradient, mirrors of G p^n carrying
                                  // their source's value): zero for a linear p whatever the wall
                                  // closure, where L p^n alone is not zero next to a wall
-  bool remove_source_mean = false;  // without a free surface in a closed volume: the PPE's whole
-                                 // source (divergence, density and wall terms) is given zero mean
-                                 // over the unknown rows, as the density term alone is by default.
-                                 // The discrete div u* of a closed tank does not sum to zero, and
-                                 // what is left drains into the particle that fixes the constant:
-                                 // a pressure step of 5-10 kPa at it in the moving tank, which the
-                                 // incremental step keeping theta p^n piles up to that over 1 - theta
-                                 // (46 kPa at theta = 0.9; docs/tank.md, session 13). false: as before
   std::string backend = "pa-amg";
   double tolerance = 1e-8;
   bool fixed_cycle_coefficients = false;  // PA-AMG backends: the K-cycle's inner coefficients fixed

@@ -110,8 +110,7 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
       {"threads", omp_get_max_threads()},
       {"cycle_coefficients", s.cycle_coefficients},
       {"incremental_pressure", s.incremental_pressure},
-      {"pressure_keep", s.pressure_keep},
-      {"source_mean", s.source_mean}};
+      {"pressure_keep", s.pressure_keep}};
   if (o.checkpoints) o.checkpoints->annotate(j, r);
   std::ofstream(o.out + "/summary.json") << j.dump(2) << "\n";
   // The last field, for the pictures (scripts/plot_tank.py) and restarts.

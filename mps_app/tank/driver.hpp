@@ -37,8 +37,8 @@ struct DriveResult {
 // parts in N m). summary.json: particles, polygons, reynolds, power_number, np_re,
 // revolutions, seconds, seconds_per_step, steady, steps, torque, pressure_iterations,
 // pressure_share, viscous_iterations, viscous_share (mean iterations per step, share of the
-// step's time), spacing, dt, threads, cycle_coefficients, incremental_pressure, pressure_keep,
-// source_mean. liquid_final.csv: the last field (particles' CSV). RunOptions::after_step is
+// step's time), spacing, dt, threads, cycle_coefficients, incremental_pressure, pressure_keep.
+// liquid_final.csv: the last field (particles' CSV). RunOptions::after_step is
 // called after each step's torque (run.cpp: moving.csv).
 DriveResult drive(const Scene& s, TankState& state, const FlowStep& step, const RunOptions& o);
 

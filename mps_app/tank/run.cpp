@@ -128,7 +128,6 @@ flow::FlowParams<3> flow_params(const Scene& s, const TankState& st) {
   fp.fixed_cycle_coefficients = s.cycle_coefficients == "fixed";
   fp.incremental = s.incremental_pressure;
   fp.pressure_keep = s.pressure_keep;  // 1 unless the moving run asks for theta (the quasi-static run sets its own)
-  fp.remove_source_mean = s.source_mean == "removed";
   if (s.top == Top::slip)
     throw Error("tank: geometry.top = 'slip' needs a slip condition on one polygon; the flow solver applies one "
                 "condition to every wall today: use 'lid'");

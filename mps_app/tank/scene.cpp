@@ -113,8 +113,6 @@ void Scene::validate() const {
   if (mode != "moving" && mode != "quasi_static")
     throw Error("tank: solver.mode = '" + mode + "' is not one of moving, quasi_static");
   require(pressure_keep >= 0 && pressure_keep <= 1, "solver.pressure_keep", pressure_keep, "[0, 1]");
-  if (source_mean != "kept" && source_mean != "removed")
-    throw Error("tank: solver.source_mean = '" + source_mean + "' is not one of kept, removed");
   if (pressure_keep < 1 && !incremental_pressure)
     throw Error("tank: solver.pressure_keep = " + std::to_string(pressure_keep) +
                 " keeps a fraction of the last pressure, which only the incremental step has: it needs "
@@ -203,7 +201,6 @@ Scene from_toml(TomlScene& t) {
   t.read("solver", "cycle_coefficients", s.cycle_coefficients);
   t.read("solver", "incremental_pressure", s.incremental_pressure);
   t.read("solver", "pressure_keep", s.pressure_keep);
-  t.read("solver", "source_mean", s.source_mean);
   t.read("solver", "mode", s.mode);
   t.read("quasi_static", "angles", s.qs_angles);
   t.read("quasi_static", "first_angle", s.qs_first_angle);

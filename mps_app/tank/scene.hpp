@@ -69,10 +69,6 @@ struct Scene {
   // docs/tank.md, session 12). 1 (the default): the step as before. < 1 needs
   // incremental_pressure = true; the quasi-static run takes quasi_static.pressure_keep instead.
   double pressure_keep = 1.0;
-  // Session 13 (FlowParams::remove_source_mean): "removed" gives the closed tank's PPE source zero
-  // mean, so that no net source drains into the pressure reference particle (whose neighbours sat
-  // 46 kPa above it at theta = 0.9 in the moving run); "kept" (the default): as before.
-  std::string source_mean = "kept";
   // What the run computes (solver.mode): "moving" turns the impeller through the liquid in time
   // (tank/run.hpp); "quasi_static" freezes it at a few angles over one symmetry period and
   // marches the incremental projection in pseudo-time to the steady Stokes flow there

@@ -127,7 +127,6 @@ TEST(TankRun, MovingPressureKeepReachesTheStepAndMovingCsvHasAStepARow) {
     const auto fp = tank::flow_params(s, st);
     EXPECT_FALSE(fp.incremental);
     EXPECT_EQ(fp.pressure_keep, 1.0);
-    EXPECT_FALSE(fp.remove_source_mean);
   }
   s.incremental_pressure = true;
   std::vector<double> torque;

@@ -54,7 +54,6 @@ TEST(TankScene, CommittedFileIsTheDefaults) {
   EXPECT_EQ(s.cycle_coefficients, d.cycle_coefficients);
   EXPECT_EQ(s.incremental_pressure, d.incremental_pressure);
   EXPECT_DOUBLE_EQ(s.pressure_keep, d.pressure_keep);
-  EXPECT_EQ(s.source_mean, d.source_mean);
   EXPECT_EQ(s.qs_angles, d.qs_angles);
   EXPECT_DOUBLE_EQ(s.qs_dt, d.qs_dt);
   EXPECT_EQ(s.qs_max_steps, d.qs_max_steps);
@@ -203,9 +202,4 @@ TEST(TankScene, MovingPressureKeepNeedsTheIncrementalStep) {
   EXPECT_NE(qs.find("quasi_static.pressure_keep"), std::string::npos) << qs;
   // 1 is accepted without the incremental step: it is the plain projection's default.
   EXPECT_EQ(refusal("[solver]\npressure_keep = 1.0\n"), "");
-  // The PPE source's mean (FlowParams::remove_source_mean): kept by default.
-  EXPECT_EQ(tank::Scene{}.source_mean, "kept");
-  EXPECT_EQ(tank::parse_scene("[solver]\nsource_mean = \"removed\"\n", "t.toml").source_mean, "removed");
-  const std::string mean = refusal("[solver]\nsource_mean = \"zero\"\n");
-  EXPECT_NE(mean.find("solver.source_mean"), std::string::npos) << mean;
 }
