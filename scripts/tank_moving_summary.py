@@ -38,7 +38,8 @@ def summarise(d):
         "reynolds": 1.0, "particles": "", "steps": len(t), "revolutions": float(t[-1]["revolutions"]),
         "steady": "failed", "pressure_iterations": sum(int(r["pressure_iterations"]) for r in m) / len(m),
         "viscous_iterations": sum(int(r["viscous_iterations"]) for r in m) / len(m), "seconds_per_step": float("nan"),
-        "pressure_keep": theta_of(d), "incremental_pressure": theta_of(d) < 1.0}
+        "pressure_keep": theta_of(d),
+        "incremental_pressure": "incremental_pressure = true" in open(os.path.join(d, "scene.toml")).read()}
     end = float(t[-1]["revolutions"])
     speed = end / float(t[-1]["t"])  # N, rev/s
     per_torque = float(t[-1]["Np"]) / float(t[-1]["torque"]) * s["reynolds"]  # Np Re per N m
