@@ -42,7 +42,7 @@ RUNS = [T + d for d in (
     "session13_theta0995_p30000",
     "session11_theta_p120000_090", "session13_theta097_p120000", "session12_anderson_theta099_p120000",
     "session13_theta0995_p120000",
-    "session11_theta_p200000_090", "session12_anderson_theta099_p200000")]
+    "session11_theta_p200000_090", "session13_theta097_p200000", "session12_anderson_theta099_p200000")]
 # A converged value's uncertainty: the stop rule (residual 1e-4, the cylinders' torque flat to 2e-3
 # over 10 steps) leaves them within ~0.1 of the fixed point (1.2e5, theta 0.99: < 0.02 over the last 10
 # steps). The two cylinders differ by up to 1, but with the same sign at every theta: not a scatter here.
