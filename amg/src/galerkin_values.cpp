@@ -6,28 +6,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "level_values_row.hpp"
 #include "parallel.hpp"
 #include "sweep_order.hpp"
 
 namespace pamg::detail {
 namespace {
-
-// Row i's 1/a_ii and float copy; false when a value is neither 0 nor a normal float (the level
-// then keeps the double cycle: Hierarchy::finish_level's rule).
-inline bool fine_row(const offset_t* rp, const index_t* col, const double* val, index_t i,
-                     float* v32, double* inv) {
-  bool fits = true;
-  inv[i] = 0.0;
-  for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
-    if (col[k] == i) inv[i] = 1.0 / val[k];
-    if (v32 != nullptr) {
-      const double v = std::abs(val[k]);
-      fits &= v == 0.0 || (v >= 1e-30 && v <= 1e30);
-      v32[k] = static_cast<float>(val[k]);
-    }
-  }
-  return fits;
-}
 
 // The calling thread's markers: where[J] = the position of coarse column J in the current row.
 // Never reset: an entry is believed only when it points into the current row at column J, so
@@ -48,7 +32,7 @@ bool level_values(const CsrView& a, std::span<float> val32, std::span<double> in
   double* inv = inv_diag.data();
   bool fits = true;
 #pragma omp parallel for schedule(static) reduction(&& : fits) if (a.rows > kParallelRows)
-  for (index_t i = 0; i < a.rows; ++i) fits = fine_row(rp, col, val, i, v32, inv) && fits;
+  for (index_t i = 0; i < a.rows; ++i) fits = level_row_values(rp, col, val, i, inv, v32) && fits;
   return fits;
 }
 
@@ -167,7 +151,7 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
 #pragma omp parallel for schedule(static) reduction(&& : fits, colours) if (a.rows > kParallelRows)
   for (index_t i = 0; i < a.rows; ++i)
     if (agg[i] < 0) {
-      fits = fine_row(rp, col, val, i, v32, inv) && fits;
+      fits = level_row_values(rp, col, val, i, inv, v32) && fits;
       if (fuse) colours = row_keeps_colours(rp, col, i, order, fr) && colours;
     }
 #pragma omp parallel reduction(&& : fits, positive, colours) reduction(+ : rows_changed) \
@@ -195,7 +179,7 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
       const std::size_t upper_start = ucol.size();
       for (index_t m = members_ptr[ic]; m < members_ptr[ic + 1]; ++m) {
         const index_t i = members[m];
-        // fine_row's work, the sums and the restricted upper part in one loop over the row.
+        // level_row_values' work, the sums and the restricted upper part in one loop over the row.
         inv[i] = 0.0;
         bool row_fits = true;
         const index_t bi = fuse ? i / br : 0, lo = bi * br;
