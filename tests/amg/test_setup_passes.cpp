@@ -212,10 +212,14 @@ void expect_same_finest_values(const pamg::Hierarchy& got, const pamg::Hierarchy
   const pamg::Level& g = got.level(0);
   const pamg::Level& w = want.level(0);
   ASSERT_EQ(g.inv_diag.size(), w.inv_diag.size()) << what;
+  // memcmp only on non-empty arrays: an empty vector's data() may be null (UBSan refuses it).
   const std::size_t inv_bytes = w.inv_diag.size() * sizeof(double);
-  EXPECT_EQ(std::memcmp(g.inv_diag.data(), w.inv_diag.data(), inv_bytes), 0) << what;
+  if (inv_bytes > 0)
+    EXPECT_EQ(std::memcmp(g.inv_diag.data(), w.inv_diag.data(), inv_bytes), 0) << what;
   ASSERT_EQ(g.val32.size(), w.val32.size()) << what;
-  EXPECT_EQ(std::memcmp(g.val32.data(), w.val32.data(), w.val32.size() * sizeof(float)), 0) << what;
+  if (!w.val32.empty())
+    EXPECT_EQ(std::memcmp(g.val32.data(), w.val32.data(), w.val32.size() * sizeof(float)), 0)
+        << what;
 }
 
 }  // namespace
