@@ -356,8 +356,10 @@ SolveReport Solver::solve(std::span<const double> b, std::span<double> x) {
     const double first = report.solve_seconds;
     s.auto_fell_back = true;
     CsrMatrix m = std::move(s.a);  // the caller's matrix (kept by the one-level setup)
-    s.setup(m.view(), &m);
+    // The guess back before the setup: a setup that throws (a singular coarse factor) is a
+    // refused solve, which leaves the caller's x as it came (fuzz_csr, crash-e4dd3fa0).
     std::copy(x0.begin(), x0.end(), x.begin());
+    s.setup(m.view(), &m);
     report = s.solve_once(b, x);
     report.solve_seconds += first;  // the failed attempt is part of the solve's cost
   }

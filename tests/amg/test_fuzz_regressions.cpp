@@ -64,4 +64,30 @@ TEST(FuzzRegressions, ArrayVectorAnnouncingMoreValuesThanTheFileHoldsFailsFast) 
   EXPECT_LT(peak_rss_kb() - peak_kb_before, 256L * 1024);
 }
 
+// fuzz_csr, crash-e4dd3fa0: under the default `auto` a 4-row system is first solved without a
+// preconditioner; that solve did not converge, so `auto` set PA-AMG up, whose direct coarse
+// factor found the matrix singular and threw after x held the first attempt's values. A refused
+// solve must leave the caller's x as it came.
+TEST(FuzzRegressions, AutoFallBackThatThrowsLeavesTheGuessAlone) {
+  const std::vector<std::int64_t> row_ptr = {0, 2, 4, 6, 9};
+  const std::vector<std::int32_t> col = {0, 2, 1, 3, 1, 2, 0, 1, 3};
+  const std::vector<double> val = {2.776985168457017,      -2.746295124783846e+297,
+                                   1.6053787403853489e+308, 3.9999384629084744,
+                                   4.8227536965699903e+279, 2.0,
+                                   3.055091450261135,       -1.7896519829723065e+308,
+                                   1.1178532390539983e+307};
+  const std::vector<double> b = {-2.8392161631116677, -2.8381342869178923, 2.0803934971964758e-301,
+                                 -3.2498112078755943};
+  pamg_solver* s = pamg_solver_create(4, row_ptr.data(), col.data(), val.data());
+  ASSERT_NE(s, nullptr) << pamg_last_error();
+  std::vector<double> x(4, 0.0);
+  int iterations = -1;
+  double rel = -1.0;
+  const int rc = pamg_solver_solve(s, b.data(), x.data(), 1e-7, 47, &iterations, &rel);
+  EXPECT_LT(rc, 0) << "the singular coarse factor is refused";
+  EXPECT_NE(std::string(pamg_last_error()).find("singular"), std::string::npos) << pamg_last_error();
+  for (double v : x) EXPECT_EQ(v, 0.0);
+  pamg_solver_destroy(s);
+}
+
 }  // namespace
