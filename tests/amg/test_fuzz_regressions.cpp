@@ -85,7 +85,8 @@ TEST(FuzzRegressions, AutoFallBackThatThrowsLeavesTheGuessAlone) {
   double rel = -1.0;
   const int rc = pamg_solver_solve(s, b.data(), x.data(), 1e-7, 47, &iterations, &rel);
   EXPECT_LT(rc, 0) << "the singular coarse factor is refused";
-  EXPECT_NE(std::string(pamg_last_error()).find("singular"), std::string::npos) << pamg_last_error();
+  EXPECT_NE(std::string(pamg_last_error()).find("singular"), std::string::npos)
+      << pamg_last_error();
   for (double v : x) EXPECT_EQ(v, 0.0);
   pamg_solver_destroy(s);
 }
