@@ -26,7 +26,7 @@ add_executable(pamg-bench-pairing pairing_kernel.cpp)
 target_link_libraries(pamg-bench-pairing PRIVATE pamg::amg pamg_warnings)
 
 add_executable(pamg-bench pamg_bench.cpp poisson_compare.cpp bench_common.cpp
-  setup_profile.cpp)
+  setup_profile.cpp remap_profile.cpp)
 target_link_libraries(pamg-bench PRIVATE pamg::amg CLI11::CLI11 fmt::fmt pamg_warnings)
 target_compile_definitions(pamg-bench PRIVATE PAMG_GIT_COMMIT="${_pamg_commit}")
 if(TARGET pamg_mps_cases)
@@ -69,6 +69,12 @@ if(PAMG_BUILD_TESTS)
             --repeats 1 --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke/setup_profile.csv)
   set_tests_properties(bench.setup_profile_smoke PROPERTIES LABELS bench
     PASS_REGULAR_EXPRESSION "wrote .*setup_profile.csv")
+  # remap-profile at a tiny size: it exits 1 when a remap falls back to a full setup or the
+  # iterations after the remaps are not the setup's (so the exit status is the test).
+  add_test(NAME bench.remap_profile_smoke
+    COMMAND pamg-bench remap-profile --grid 120 --repeats 3
+            --csv ${CMAKE_CURRENT_BINARY_DIR}/smoke/remap_profile.csv)
+  set_tests_properties(bench.remap_profile_smoke PROPERTIES LABELS bench)
   # The error must name the known backends (a crash would not print them).
   set_tests_properties(bench.bad_solver_name PROPERTIES PASS_REGULAR_EXPRESSION "known backends:")
   set_tests_properties(bench.poisson_compare_smoke bench.poisson_compare_3d_smoke

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   pamg::bench::add_poisson_compare(app, exit_code);
   pamg::bench::add_setup_profile(app, exit_code);
+  pamg::bench::add_remap_profile(app, exit_code);
 #ifdef PAMG_HAVE_DAM_BREAK
   pamg::bench::add_dam_break_scaling(app, exit_code);
   pamg::bench::add_mixing_study(app, exit_code);

@@ -15,5 +15,6 @@ void add_matrix_read(CLI::App& app, int& exit_code);      // built beside poisso
 void add_cycle_cost(CLI::App& app, int& exit_code);       // built beside poisson-scaling
 void add_coarse_locality(CLI::App& app, int& exit_code);  // built beside poisson-scaling
 void add_setup_profile(CLI::App& app, int& exit_code);    // the setup in SpMV-equivalents
+void add_remap_profile(CLI::App& app, int& exit_code);    // the reuse path's setup, repeated
 
 }  // namespace pamg::bench
