@@ -1,7 +1,7 @@
 // pamg-bench remap-profile: the reuse path's setup (Solver::remap, issue 12 item 4) per phase
 // and level, repeated many times in one process on one matrix, so that its phases can be
-// compared between two builds to a tenth of a millisecond on a loaded machine, where whole dam
-// break runs differ by ±0.6 ms of reused setup a step from process to process
+// compared between two builds to about 0.2 ms on a loaded machine, where whole dam break runs
+// differ by ±0.6 ms of reused setup a step from process to process
 // (docs/history/solver-log.md, "Session 14: the dam break's reuse step, profiled (dam14)").
 // The parameters are the dam break's (PA-AMG, the library's cycle defaults, symmetric by
 // construction, the coarse factorisation kept) and the map is the identity: every remap is the
