@@ -61,8 +61,8 @@ int run_remap_profile(const RemapProfileOptions& o) {
   Params p;
   p.preconditioner = PrecondKind::pa_amg;
   p.reuse.enabled = true;
-  p.reuse.keep_coarse_factor = true;              // as the dam break (Simulation::backend_params)
-  p.hierarchy.symmetry = Symmetry::symmetric;     // as the dam break: no symmetry test
+  p.reuse.keep_coarse_factor = true;           // as the dam break (Simulation::backend_params)
+  p.hierarchy.symmetry = Symmetry::symmetric;  // as the dam break: no symmetry test
   Solver s(a.view(), p);
   const int before = solve_iterations(s, a.rows);
   std::vector<index_t> same(static_cast<std::size_t>(a.rows));
@@ -78,7 +78,8 @@ int run_remap_profile(const RemapProfileOptions& o) {
       fmt::print(stderr, "remap-profile: remap {} fell back to a full setup\n", r);
       return 1;
     }
-    total_wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count());
+    total_wall.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count());
     total_cpu.push_back(cpu_now() - c0);
     for (const SetupPhase& ph : s.hierarchy_info().setup_profile) {
       const auto key = std::make_pair(ph.name, ph.level);
@@ -90,13 +91,13 @@ int run_remap_profile(const RemapProfileOptions& o) {
   const int after = solve_iterations(s, a.rows);
   const Machine m = describe_machine(o.commit);
   CsvComments comments = machine_comments("pamg-bench remap-profile", m);
-  comments.push_back({"matrix", o.matrix.empty() ? fmt::format("poisson2d {0} x {0}", o.grid)
-                                                 : o.matrix});
+  comments.push_back(
+      {"matrix", o.matrix.empty() ? fmt::format("poisson2d {0} x {0}", o.grid) : o.matrix});
   comments.push_back({"size", fmt::format("{} rows, {} entries, {} levels", a.rows, a.nnz(),
                                           s.hierarchy_info().levels.size())});
   comments.push_back({"remap", "Solver::remap with the identity map, dam break parameters"});
-  comments.push_back({"iterations", fmt::format("{} after the setup, {} after the remaps", before,
-                                                after)});
+  comments.push_back(
+      {"iterations", fmt::format("{} after the setup, {} after the remaps", before, after)});
   CsvWriter csv(o.csv, comments,
                 {"phase", "level", "repeats", "min_cpu_ms", "median_cpu_ms", "min_wall_ms",
                  "median_wall_ms"});
@@ -106,7 +107,8 @@ int run_remap_profile(const RemapProfileOptions& o) {
     const auto [cmin, cmed] = min_median_ms(cpu);
     const auto [wmin, wmed] = min_median_ms(wall);
     csv.row({name, std::to_string(level), std::to_string(cpu.size()), fmt::format("{:.4f}", cmin),
-             fmt::format("{:.4f}", cmed), fmt::format("{:.4f}", wmin), fmt::format("{:.4f}", wmed)});
+             fmt::format("{:.4f}", cmed), fmt::format("{:.4f}", wmin),
+             fmt::format("{:.4f}", wmed)});
     fmt::print("{:<18}{:>6}{:>12.3f}{:>12.3f}\n", name, level, cmin, cmed);
   };
   for (const auto& key : order) row(key.first, key.second, t[key].first, t[key].second);
