@@ -286,3 +286,26 @@ TEST(SetupPasses, SolverWithTheSurveysFinestValuesSolvesBitwiseTheSame) {
   EXPECT_EQ(reports[0].relative_residual, reports[1].relative_residual);
   EXPECT_EQ(std::memcmp(x[0].data(), x[1].data(), x[0].size() * sizeof(double)), 0);
 }
+
+TEST(SetupPasses, SolverSolvesBitwiseTheSameAtOneAndTwoThreads) {
+  // At 1 thread the survey makes level 0's 1/a_ii and float copy; at 2 threads it leaves them to
+  // finish_level's pass (session 14: fused, they cost more than they saved there). Either way
+  // the solve is the same bitwise: iterations, residual and x.
+  const pamg::CsrMatrix a = random_symmetric(60000, 17);
+  std::vector<double> b(a.rows, 1.0);
+  std::vector<std::vector<double>> x;
+  std::vector<pamg::SolveReport> reports;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    pamg::Params params;
+    params.preconditioner = pamg::PrecondKind::pa_amg;
+    pamg::Solver s(a.view(), params);
+    x.emplace_back(a.rows, 0.0);
+    reports.push_back(s.solve(b, x.back()));
+  }
+  omp_set_num_threads(1);
+  ASSERT_TRUE(reports[0].converged);
+  EXPECT_EQ(reports[0].iterations, reports[1].iterations);
+  EXPECT_EQ(reports[0].relative_residual, reports[1].relative_residual);
+  EXPECT_EQ(std::memcmp(x[0].data(), x[1].data(), x[0].size() * sizeof(double)), 0);
+}
