@@ -287,18 +287,8 @@ MatrixSurvey survey_matrix(const CsrView& a, bool test_symmetry, FinestValues* v
   MatrixSurvey s;
   double* inv = nullptr;
   float* v32 = nullptr;
-  if (values != nullptr) values->ready = false;
-  // The finest values only where the pass runs on one thread. At 2 threads the fused pass cost
-  // more than it saved: in session 13's quiet goal runs (bench/results/issue12_goals_s13*,
-  // fastest rounds), survey + level 0's finish went 0.057 -> 0.076 s at 2 threads when the
-  // values moved into the survey, and 0.103 -> 0.088 s at 1 thread (docs/history/solver-log.md,
-  // "Session 14: the 2-thread setup"). Without them finish_level makes the same values bitwise.
-  int threads = 1;
-#ifdef _OPENMP
-  if (a.rows > kParallelRows) threads = omp_get_max_threads();
-#endif
-  if (threads > 1) values = nullptr;
   if (values != nullptr) {
+    values->ready = false;
     resize_large(values->inv_diag, static_cast<std::size_t>(a.rows));
     values->val32.clear();
     if (values->single) resize_large(values->val32, a.val.size());

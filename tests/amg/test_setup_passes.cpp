@@ -288,9 +288,10 @@ TEST(SetupPasses, SolverWithTheSurveysFinestValuesSolvesBitwiseTheSame) {
 }
 
 TEST(SetupPasses, SolverSolvesBitwiseTheSameAtOneAndTwoThreads) {
-  // At 1 thread the survey makes level 0's 1/a_ii and float copy; at 2 threads it leaves them to
-  // finish_level's pass (session 14: fused, they cost more than they saved there). Either way
-  // the solve is the same bitwise: iterations, residual and x.
+  // The survey's level-0 values (1/a_ii, float copy) made by one thread and by two, then the
+  // whole setup and solve: the same bitwise at 1 and 2 threads, iterations, residual and x (the
+  // results may not depend on the thread count; session 14 weighed making the values at 2
+  // threads in finish_level instead, which must give the same).
   const pamg::CsrMatrix a = random_symmetric(60000, 17);
   std::vector<double> b(a.rows, 1.0);
   std::vector<std::vector<double>> x;
