@@ -21,7 +21,7 @@ def fastest_round(path):
     best = min(setup, key=setup.get)
     phases = collections.defaultdict(lambda: [0.0, 0.0])
     for r in rows:
-        if r["round"] != best:
+        if r["round"] != best or r["phase"] == "setup":  # the whole setup: its own row below
             continue
         level = int(r["level"])
         group = "-" if level < 0 else str(level) if level < 2 else "2+"
