@@ -47,6 +47,10 @@ struct CycleCostOptions {
   int solve_repeats = 3;
   double stream_mb = 256;  // per array
   std::string csv, levels_csv, commit;
+  // The settings pamg::Solver resolves for --precond auto --solver auto on a symmetric matrix
+  // (solver.cpp: quality pairing, the line smoother), in place of the plain defaults. The solve
+  // stays BiCGSTAB, as the iteration's byte model below is BiCGSTAB's.
+  bool auto_settings = false;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -115,7 +119,11 @@ std::vector<double> level_bytes(const Hierarchy& h, const KCycle& kc) {
   std::vector<double> out;
   for (int k = 0; k < h.num_levels(); ++k) {
     const KCycle::LevelCount& c = kc.counts()[k];
-    out.push_back(static_cast<double>(c.matrix_passes) * matrix_bytes(h.level(k)) +
+    // The full sweeps read sweep_column_bytes(k) a column, the other passes 4.
+    const double saved = (sizeof(index_t) - kc.sweep_column_bytes(k)) *
+                         static_cast<double>(h.level(k).a.nnz());
+    out.push_back(static_cast<double>(c.matrix_passes) * matrix_bytes(h.level(k)) -
+                  static_cast<double>(c.sweep_passes) * saved +
                   static_cast<double>(c.restricted_passes) * kc.restricted_bytes(k) +
                   static_cast<double>(c.first_sweep_passes) * kc.first_sweep_bytes(k) +
                   c.vector_bytes);
@@ -140,9 +148,10 @@ int run_cycle_cost(const CycleCostOptions& o) {
   fmt::print("stream: copy {:.2f} GB/s, triad {:.2f} GB/s\n", st.copy * 1e-9, st.triad * 1e-9);
   CsvComments comments = machine_comments("pamg-bench cycle-cost", m);
   comments.push_back({"model", "bytes = matrix passes x (nnz (value + 4) + 8 (rows + 1)) + "
-                               "restricted passes x P^T U bytes + first-sweep passes x (entries "
-                               "in the ranges (value + 4) + 16 rows) + vectors (8 per double read or "
-                               "written, 4 per index; no write-allocate; coarsest solve excluded)"});
+                               "restricted passes x P^T U bytes - full sweeps x nnz x (4 - column) + first-sweep passes x (entries "
+                               "in the ranges (value + column) + 16 rows) + vectors (8 per double read or "
+                               "written, 4 per index; no write-allocate; coarsest solve excluded); column = 2 "
+                               "where the sweeps read 16-bit offsets, else 4"});
   CsvWriter csv(o.csv, comments,
                 {"problem", "rows", "nnz", "levels", "threads", "path", "stream_copy_GBs",
                  "stream_triad_GBs", "spmv_s", "spmv_bytes", "spmv_frac_triad", "cycle_s",
@@ -171,7 +180,12 @@ int run_cycle_cost(const CycleCostOptions& o) {
     const std::string& name = names[pi];
     const bool from_file = !o.matrix.empty() && pi == 0;
     const CsrMatrix a = from_file ? read_matrix(o.matrix) : make_matrix(name, o.n);
-    const Params params;
+    Params params;
+    if (o.auto_settings && is_symmetric(a.view())) {
+      params.hierarchy.aggregation.kind = AggregationKind::quality;
+      params.hierarchy.symmetry = Symmetry::symmetric;
+      params.cycle.line_smoother = true;
+    }
     Hierarchy h(a.view(), params.hierarchy);
     // The cycle's own construction: the smoother's colouring and the restricted upper parts;
     // with two pre-smoothing sweeps it builds no restricted parts (the colouring alone).
@@ -327,6 +341,9 @@ void add_cycle_cost(CLI::App& app, int& exit_code) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--csv", o->csv, "output CSV")->required();
   sub->add_option("--levels-csv", o->levels_csv, "per-level passes and bytes CSV");
+  sub->add_flag("--auto", o->auto_settings,
+               "--precond auto --solver auto's cycle for a symmetric matrix (quality "
+               "pairing, line smoother; the solve stays BiCGSTAB) instead of the plain defaults");
   sub->add_option("--commit", o->commit, "commit for the CSV header (default: configure time)");
   sub->callback([o, &exit_code] { exit_code = run_cycle_cost(*o); });
 }

@@ -1,6 +1,8 @@
 // Multicolour block Gauss-Seidel (see kcycle.hpp).
 #include <algorithm>
 #include <cstdint>
+#include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -100,18 +102,22 @@ namespace {
 // FromZero: the first forward sweep from x = 0, reading only each row's range of entries whose
 // columns hold a value by then (first_sweep_ranges); the entries left out multiply zeros, and
 // subtracting a zero product leaves the sum bitwise as it was.
-template <bool Forward, bool FromZero, class V>
+// C: the columns' type, index_t (a.col) or std::int16_t (offsets from the row: row_offsets16),
+// for which each row's sum reads x through a pointer to the row's own entry.
+template <bool Forward, bool FromZero, class V, class C = index_t>
 void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
            std::span<const double> b, std::span<double> x, const SmootherBlocks& sb,
-           const std::uint32_t* ranges = nullptr) {
+           const std::uint32_t* ranges = nullptr, const C* col = nullptr) {
   static_assert(Forward || !FromZero);
   if (sb.has_lines()) {
     detail::line_sweep(a, val, b, x, sb, Forward);
     return;
   }
+  constexpr bool kRelative = std::is_same_v<C, std::int16_t>;
+  static_assert(kRelative || std::is_same_v<C, index_t>);
   const index_t n = a.rows;
   const offset_t* rp = a.row_ptr.data();
-  const index_t* col = a.col.data();
+  if constexpr (!kRelative) col = a.col.data();
   double* xp = x.data();
   // x_i += (b_i - sum_j a_ij x_j) / a_ii, with x_i itself still the old value in the sum.
   // The full sweeps take two entries per trip of the loop (row_dot.hpp, bitwise the plain loop);
@@ -119,12 +125,13 @@ void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
   // the coarse levels' short ranges.
   auto relax = [&](index_t i) {
     double s = b[i];
+    const double* xr = kRelative ? xp + i : xp;  // what the columns index
     if constexpr (FromZero) {
       const offset_t first = rp[i] + ranges[2 * static_cast<std::size_t>(i)];
       const offset_t end = rp[i] + ranges[2 * static_cast<std::size_t>(i) + 1];
-      for (offset_t k = first; k < end; ++k) s -= static_cast<double>(val[k]) * xp[col[k]];
+      for (offset_t k = first; k < end; ++k) s -= static_cast<double>(val[k]) * xr[col[k]];
     } else {
-      s = detail::row_sum<true>(s, val, col, xp, rp[i], rp[i + 1]);
+      s = detail::row_sum<true>(s, val, col, xr, rp[i], rp[i + 1]);
     }
     xp[i] += s * inv_diag[i];
   };
@@ -187,16 +194,72 @@ void gauss_seidel_backward(const CsrView& a, std::span<const double> inv_diag,
   sweep<false, false>(a, a.val.data(), inv_diag, b, x, blocks);
 }
 
+namespace {
+void check_offsets(const CsrView& a, std::span<const std::int16_t> offsets, const char* who) {
+  if (!offsets.empty() && offsets.size() != static_cast<std::size_t>(a.nnz()))
+    throw Error(std::string(who) + ": the 16-bit column offsets do not match the matrix (" +
+                std::to_string(offsets.size()) + " offsets, " + std::to_string(a.nnz()) +
+                " entries)");
+}
+
+// The sweep over val (val32 or a's values), its columns from offsets when there are any.
+template <bool Forward, bool FromZero, class V>
+void sweep_columns(const CsrView& a, const V* val, std::span<const double> inv_diag,
+                   std::span<const double> b, std::span<double> x, const SmootherBlocks& sb,
+                   std::span<const std::int16_t> offsets, const std::uint32_t* ranges,
+                   const char* who) {
+  check_offsets(a, offsets, who);
+  if (offsets.empty())
+    sweep<Forward, FromZero>(a, val, inv_diag, b, x, sb, ranges);
+  else
+    sweep<Forward, FromZero>(a, val, inv_diag, b, x, sb, ranges, offsets.data());
+}
+}  // namespace
+
 void gauss_seidel_forward(const CsrView& a, std::span<const float> val32,
                           std::span<const double> inv_diag, std::span<const double> b,
-                          std::span<double> x, const SmootherBlocks& blocks) {
-  sweep<true, false>(a, val32.data(), inv_diag, b, x, blocks);
+                          std::span<double> x, const SmootherBlocks& blocks,
+                          std::span<const std::int16_t> offsets) {
+  if (val32.empty())
+    sweep_columns<true, false>(a, a.val.data(), inv_diag, b, x, blocks, offsets, nullptr,
+                               "gauss_seidel_forward");
+  else
+    sweep_columns<true, false>(a, val32.data(), inv_diag, b, x, blocks, offsets, nullptr,
+                               "gauss_seidel_forward");
 }
 
 void gauss_seidel_backward(const CsrView& a, std::span<const float> val32,
                            std::span<const double> inv_diag, std::span<const double> b,
-                           std::span<double> x, const SmootherBlocks& blocks) {
-  sweep<false, false>(a, val32.data(), inv_diag, b, x, blocks);
+                           std::span<double> x, const SmootherBlocks& blocks,
+                           std::span<const std::int16_t> offsets) {
+  if (val32.empty())
+    sweep_columns<false, false>(a, a.val.data(), inv_diag, b, x, blocks, offsets, nullptr,
+                                "gauss_seidel_backward");
+  else
+    sweep_columns<false, false>(a, val32.data(), inv_diag, b, x, blocks, offsets, nullptr,
+                                "gauss_seidel_backward");
+}
+
+detail::HugeBuffer<std::int16_t> row_offsets16(const CsrView& a) {
+  if (a.nnz() == 0) return {};
+  detail::HugeBuffer<std::int16_t> out(static_cast<std::size_t>(a.nnz()));  // written below
+  const offset_t* rp = a.row_ptr.data();
+  const index_t* col = a.col.data();
+  std::int16_t* o = out.data();
+  // One pass: written while tested, thrown away when one does not fit.
+  bool fits = true;
+#pragma omp parallel for schedule(static) reduction(&& : fits) if (a.rows > detail::kParallelRows)
+  for (index_t i = 0; i < a.rows; ++i) {
+    bool row_fits = true;
+    for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
+      const std::int64_t d = static_cast<std::int64_t>(col[k]) - i;
+      row_fits &= d >= INT16_MIN && d <= INT16_MAX;
+      o[k] = static_cast<std::int16_t>(d);
+    }
+    fits = fits && row_fits;
+  }
+  if (!fits) out = {};
+  return out;
 }
 
 detail::HugeVector<std::uint32_t> first_sweep_ranges(const CsrView& a, const SmootherBlocks& sb) {
@@ -222,13 +285,16 @@ detail::HugeVector<std::uint32_t> first_sweep_ranges(const CsrView& a, const Smo
 void gauss_seidel_forward_from_zero(const CsrView& a, std::span<const float> val32,
                                     std::span<const double> inv_diag, std::span<const double> b,
                                     std::span<double> x, const SmootherBlocks& blocks,
-                                    std::span<const std::uint32_t> ranges) {
+                                    std::span<const std::uint32_t> ranges,
+                                    std::span<const std::int16_t> offsets) {
   if (ranges.size() != 2 * static_cast<std::size_t>(a.rows))
     throw Error("gauss_seidel_forward_from_zero: the row ranges do not match the matrix");
   if (val32.empty())
-    sweep<true, true>(a, a.val.data(), inv_diag, b, x, blocks, ranges.data());
+    sweep_columns<true, true>(a, a.val.data(), inv_diag, b, x, blocks, offsets, ranges.data(),
+                              "gauss_seidel_forward_from_zero");
   else
-    sweep<true, true>(a, val32.data(), inv_diag, b, x, blocks, ranges.data());
+    sweep_columns<true, true>(a, val32.data(), inv_diag, b, x, blocks, offsets, ranges.data(),
+                              "gauss_seidel_forward_from_zero");
 }
 
 }  // namespace pamg
