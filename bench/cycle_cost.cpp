@@ -10,6 +10,7 @@
 // load. One CSV row per problem and path, and one per problem, path and level (--levels-csv).
 //   OMP_NUM_THREADS=1 pamg-bench cycle-cost --problems mps2d-jitter,poisson2d,poisson3d
 //       --n 1000000 --csv bench/results/cycle_cost_t1.csv
+// --auto measures the cycle of --precond auto --solver auto instead of the plain defaults.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -47,7 +48,7 @@ struct CycleCostOptions {
   int solve_repeats = 3;
   double stream_mb = 256;  // per array
   std::string csv, levels_csv, commit;
-  // The settings pamg::Solver resolves for --precond auto --solver auto on a symmetric matrix
+  // The cycle pamg::Solver builds for --precond auto --solver auto on a symmetric matrix
   // (solver.cpp: quality pairing, the line smoother), in place of the plain defaults. The solve
   // stays BiCGSTAB, as the iteration's byte model below is BiCGSTAB's.
   bool auto_settings = false;
@@ -119,11 +120,7 @@ std::vector<double> level_bytes(const Hierarchy& h, const KCycle& kc) {
   std::vector<double> out;
   for (int k = 0; k < h.num_levels(); ++k) {
     const KCycle::LevelCount& c = kc.counts()[k];
-    // The full sweeps read sweep_column_bytes(k) a column, the other passes 4.
-    const double saved = (sizeof(index_t) - kc.sweep_column_bytes(k)) *
-                         static_cast<double>(h.level(k).a.nnz());
-    out.push_back(static_cast<double>(c.matrix_passes) * matrix_bytes(h.level(k)) -
-                  static_cast<double>(c.sweep_passes) * saved +
+    out.push_back(static_cast<double>(c.matrix_passes) * matrix_bytes(h.level(k)) +
                   static_cast<double>(c.restricted_passes) * kc.restricted_bytes(k) +
                   static_cast<double>(c.first_sweep_passes) * kc.first_sweep_bytes(k) +
                   c.vector_bytes);
@@ -147,11 +144,13 @@ int run_cycle_cost(const CycleCostOptions& o) {
   const Stream st = measure_stream(o.stream_mb, o.repeats);
   fmt::print("stream: copy {:.2f} GB/s, triad {:.2f} GB/s\n", st.copy * 1e-9, st.triad * 1e-9);
   CsvComments comments = machine_comments("pamg-bench cycle-cost", m);
+  comments.push_back({"settings", o.auto_settings ? "auto's cycle (--auto: quality pairing, line "
+                                                    "smoother on a symmetric matrix)"
+                                                  : "plain defaults"});
   comments.push_back({"model", "bytes = matrix passes x (nnz (value + 4) + 8 (rows + 1)) + "
-                               "restricted passes x P^T U bytes - full sweeps x nnz x (4 - column) + first-sweep passes x (entries "
-                               "in the ranges (value + column) + 16 rows) + vectors (8 per double read or "
-                               "written, 4 per index; no write-allocate; coarsest solve excluded); column = 2 "
-                               "where the sweeps read 16-bit offsets, else 4"});
+                               "restricted passes x P^T U bytes + first-sweep passes x (entries "
+                               "in the ranges (value + 4) + 16 rows) + vectors (8 per double read or "
+                               "written, 4 per index; no write-allocate; coarsest solve excluded)"});
   CsvWriter csv(o.csv, comments,
                 {"problem", "rows", "nnz", "levels", "threads", "path", "stream_copy_GBs",
                  "stream_triad_GBs", "spmv_s", "spmv_bytes", "spmv_frac_triad", "cycle_s",
@@ -342,8 +341,8 @@ void add_cycle_cost(CLI::App& app, int& exit_code) {
   sub->add_option("--csv", o->csv, "output CSV")->required();
   sub->add_option("--levels-csv", o->levels_csv, "per-level passes and bytes CSV");
   sub->add_flag("--auto", o->auto_settings,
-               "--precond auto --solver auto's cycle for a symmetric matrix (quality "
-               "pairing, line smoother; the solve stays BiCGSTAB) instead of the plain defaults");
+               "--precond auto --solver auto's cycle for a symmetric matrix (quality pairing, "
+               "line smoother; the solve stays BiCGSTAB) instead of the plain defaults");
   sub->add_option("--commit", o->commit, "commit for the CSV header (default: configure time)");
   sub->callback([o, &exit_code] { exit_code = run_cycle_cost(*o); });
 }

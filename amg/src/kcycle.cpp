@@ -109,14 +109,6 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
     first_range_entries_[k] = entries;
     timer.done("cycle_ranges", k);
   }
-  // The sweeps' columns as 2-byte offsets from the row where they all fit (row_offsets16):
-  // levels the point sweeps run on (lines read a.col in their own order).
-  offsets16_.resize(levels);
-  for (int k = 0; k < levels; ++k) {
-    if ((k + 1 == levels && h.has_coarse_solver()) || blocks_[k].has_lines()) continue;
-    offsets16_[k] = row_offsets16(h.level(k).a.view());
-    timer.done("cycle_offsets", k);
-  }
   fixed_.assign(levels, {});
   if (p.fixed_coefficients) {
     train();
@@ -147,18 +139,13 @@ double KCycle::first_sweep_bytes(int k) const {
   if (first_ranges_[k].empty()) return 0;
   const Level& l = h_.level(k);
   const double vb = l.val32.empty() ? sizeof(double) : sizeof(float);
-  return static_cast<double>(first_range_entries_[k]) * (vb + sweep_column_bytes(k)) +
+  return static_cast<double>(first_range_entries_[k]) * (vb + sizeof(index_t)) +
          static_cast<double>(l.a.rows) * (sizeof(offset_t) + 2 * sizeof(std::uint32_t));
 }
 
 double KCycle::memory_bytes(int k) const {
   return restricted_bytes(k) +
-         static_cast<double>(first_ranges_[k].size() * sizeof(std::uint32_t)) +
-         static_cast<double>(offsets16_[k].size() * sizeof(std::int16_t));
-}
-
-double KCycle::sweep_column_bytes(int k) const {
-  return offsets16_[k].size() == 0 ? sizeof(index_t) : sizeof(std::int16_t);
+         static_cast<double>(first_ranges_[k].size() * sizeof(std::uint32_t));
 }
 
 void KCycle::apply(std::span<const double> r, std::span<double> z) {
@@ -191,16 +178,20 @@ void KCycle::smooth(int k, bool forward, std::span<const double> b, std::span<do
   if (from_zero && fused_ && first_sweep_ranges_on_ && !first_ranges_[k].empty()) {
     ++counts_[k].first_sweep_passes;
     gauss_seidel_forward_from_zero(l.a.view(), l.val32, l.inv_diag, b, x, blocks_[k],
-                                   first_ranges_[k], offsets16_[k]);
+                                   first_ranges_[k]);
     return;
   }
   ++counts_[k].matrix_passes;
-  ++counts_[k].sweep_passes;
-  // val32 empty: the sweeps read a's double values.
-  if (forward)
-    gauss_seidel_forward(l.a.view(), l.val32, l.inv_diag, b, x, blocks_[k], offsets16_[k]);
-  else
-    gauss_seidel_backward(l.a.view(), l.val32, l.inv_diag, b, x, blocks_[k], offsets16_[k]);
+  if (l.val32.empty()) {
+    if (forward)
+      gauss_seidel_forward(l.a.view(), l.inv_diag, b, x, blocks_[k]);
+    else
+      gauss_seidel_backward(l.a.view(), l.inv_diag, b, x, blocks_[k]);
+  } else if (forward) {
+    gauss_seidel_forward(l.a.view(), l.val32, l.inv_diag, b, x, blocks_[k]);
+  } else {
+    gauss_seidel_backward(l.a.view(), l.val32, l.inv_diag, b, x, blocks_[k]);
+  }
 }
 
 void KCycle::level_residual(int k, std::span<const double> b, std::span<const double> x,

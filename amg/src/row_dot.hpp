@@ -11,12 +11,9 @@
 namespace pamg::detail {
 
 // V: the type the values are read in (double, or float for the single-precision cycle).
-// C: the type of the columns: index_t (x the vector itself), or std::int16_t, the columns as
-// offsets from the row (row_offsets16, kcycle.hpp; x then points at the row's own entry): the
-// same products in the same order, so the same sum bitwise, from 2 bytes a column.
-template <bool Subtract, class V, class C>
-inline double row_sum(double s, const V* val, const C* col, const double* x, offset_t begin,
-                      offset_t end) {
+template <bool Subtract, class V>
+inline double row_sum(double s, const V* val, const index_t* col, const double* x,
+                      offset_t begin, offset_t end) {
   offset_t k = begin;
   for (; k + 2 <= end; k += 2) {
     const double p0 = static_cast<double>(val[k]) * x[col[k]];

@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -102,22 +101,18 @@ namespace {
 // FromZero: the first forward sweep from x = 0, reading only each row's range of entries whose
 // columns hold a value by then (first_sweep_ranges); the entries left out multiply zeros, and
 // subtracting a zero product leaves the sum bitwise as it was.
-// C: the columns' type, index_t (a.col) or std::int16_t (offsets from the row: row_offsets16),
-// for which each row's sum reads x through a pointer to the row's own entry.
-template <bool Forward, bool FromZero, class V, class C = index_t>
+template <bool Forward, bool FromZero, class V>
 void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
            std::span<const double> b, std::span<double> x, const SmootherBlocks& sb,
-           const std::uint32_t* ranges = nullptr, const C* col = nullptr) {
+           const std::uint32_t* ranges = nullptr) {
   static_assert(Forward || !FromZero);
   if (sb.has_lines()) {
     detail::line_sweep(a, val, b, x, sb, Forward);
     return;
   }
-  constexpr bool kRelative = std::is_same_v<C, std::int16_t>;
-  static_assert(kRelative || std::is_same_v<C, index_t>);
   const index_t n = a.rows;
   const offset_t* rp = a.row_ptr.data();
-  if constexpr (!kRelative) col = a.col.data();
+  const index_t* col = a.col.data();
   double* xp = x.data();
   // x_i += (b_i - sum_j a_ij x_j) / a_ii, with x_i itself still the old value in the sum.
   // The full sweeps take two entries per trip of the loop (row_dot.hpp, bitwise the plain loop);
@@ -125,13 +120,12 @@ void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
   // the coarse levels' short ranges.
   auto relax = [&](index_t i) {
     double s = b[i];
-    const double* xr = kRelative ? xp + i : xp;  // what the columns index
     if constexpr (FromZero) {
       const offset_t first = rp[i] + ranges[2 * static_cast<std::size_t>(i)];
       const offset_t end = rp[i] + ranges[2 * static_cast<std::size_t>(i) + 1];
-      for (offset_t k = first; k < end; ++k) s -= static_cast<double>(val[k]) * xr[col[k]];
+      for (offset_t k = first; k < end; ++k) s -= static_cast<double>(val[k]) * xp[col[k]];
     } else {
-      s = detail::row_sum<true>(s, val, col, xr, rp[i], rp[i + 1]);
+      s = detail::row_sum<true>(s, val, col, xp, rp[i], rp[i + 1]);
     }
     xp[i] += s * inv_diag[i];
   };
@@ -195,71 +189,34 @@ void gauss_seidel_backward(const CsrView& a, std::span<const double> inv_diag,
 }
 
 namespace {
-void check_offsets(const CsrView& a, std::span<const std::int16_t> offsets, const char* who) {
-  if (!offsets.empty() && offsets.size() != static_cast<std::size_t>(a.nnz()))
-    throw Error(std::string(who) + ": the 16-bit column offsets do not match the matrix (" +
-                std::to_string(offsets.size()) + " offsets, " + std::to_string(a.nnz()) +
-                " entries)");
-}
-
-// The sweep over val (val32 or a's values), its columns from offsets when there are any.
-template <bool Forward, bool FromZero, class V>
-void sweep_columns(const CsrView& a, const V* val, std::span<const double> inv_diag,
-                   std::span<const double> b, std::span<double> x, const SmootherBlocks& sb,
-                   std::span<const std::int16_t> offsets, const std::uint32_t* ranges,
-                   const char* who) {
-  check_offsets(a, offsets, who);
-  if (offsets.empty())
-    sweep<Forward, FromZero>(a, val, inv_diag, b, x, sb, ranges);
-  else
-    sweep<Forward, FromZero>(a, val, inv_diag, b, x, sb, ranges, offsets.data());
+// val32 empty: a's double values (the float overloads read through a null pointer before
+// session 14); else one value per entry of a.
+void check_values(const CsrView& a, std::span<const float> val32, const char* who) {
+  if (!val32.empty() && val32.size() != static_cast<std::size_t>(a.nnz()))
+    throw Error(std::string(who) + ": " + std::to_string(val32.size()) +
+                " single-precision values for a matrix of " + std::to_string(a.nnz()) +
+                " entries");
 }
 }  // namespace
 
 void gauss_seidel_forward(const CsrView& a, std::span<const float> val32,
                           std::span<const double> inv_diag, std::span<const double> b,
-                          std::span<double> x, const SmootherBlocks& blocks,
-                          std::span<const std::int16_t> offsets) {
+                          std::span<double> x, const SmootherBlocks& blocks) {
+  check_values(a, val32, "gauss_seidel_forward");
   if (val32.empty())
-    sweep_columns<true, false>(a, a.val.data(), inv_diag, b, x, blocks, offsets, nullptr,
-                               "gauss_seidel_forward");
+    sweep<true, false>(a, a.val.data(), inv_diag, b, x, blocks);
   else
-    sweep_columns<true, false>(a, val32.data(), inv_diag, b, x, blocks, offsets, nullptr,
-                               "gauss_seidel_forward");
+    sweep<true, false>(a, val32.data(), inv_diag, b, x, blocks);
 }
 
 void gauss_seidel_backward(const CsrView& a, std::span<const float> val32,
                            std::span<const double> inv_diag, std::span<const double> b,
-                           std::span<double> x, const SmootherBlocks& blocks,
-                           std::span<const std::int16_t> offsets) {
+                           std::span<double> x, const SmootherBlocks& blocks) {
+  check_values(a, val32, "gauss_seidel_backward");
   if (val32.empty())
-    sweep_columns<false, false>(a, a.val.data(), inv_diag, b, x, blocks, offsets, nullptr,
-                                "gauss_seidel_backward");
+    sweep<false, false>(a, a.val.data(), inv_diag, b, x, blocks);
   else
-    sweep_columns<false, false>(a, val32.data(), inv_diag, b, x, blocks, offsets, nullptr,
-                                "gauss_seidel_backward");
-}
-
-detail::HugeBuffer<std::int16_t> row_offsets16(const CsrView& a) {
-  if (a.nnz() == 0) return {};
-  detail::HugeBuffer<std::int16_t> out(static_cast<std::size_t>(a.nnz()));  // written below
-  const offset_t* rp = a.row_ptr.data();
-  const index_t* col = a.col.data();
-  std::int16_t* o = out.data();
-  // One pass: written while tested, thrown away when one does not fit.
-  bool fits = true;
-#pragma omp parallel for schedule(static) reduction(&& : fits) if (a.rows > detail::kParallelRows)
-  for (index_t i = 0; i < a.rows; ++i) {
-    bool row_fits = true;
-    for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
-      const std::int64_t d = static_cast<std::int64_t>(col[k]) - i;
-      row_fits &= d >= INT16_MIN && d <= INT16_MAX;
-      o[k] = static_cast<std::int16_t>(d);
-    }
-    fits = fits && row_fits;
-  }
-  if (!fits) out = {};
-  return out;
+    sweep<false, false>(a, val32.data(), inv_diag, b, x, blocks);
 }
 
 detail::HugeVector<std::uint32_t> first_sweep_ranges(const CsrView& a, const SmootherBlocks& sb) {
@@ -285,16 +242,14 @@ detail::HugeVector<std::uint32_t> first_sweep_ranges(const CsrView& a, const Smo
 void gauss_seidel_forward_from_zero(const CsrView& a, std::span<const float> val32,
                                     std::span<const double> inv_diag, std::span<const double> b,
                                     std::span<double> x, const SmootherBlocks& blocks,
-                                    std::span<const std::uint32_t> ranges,
-                                    std::span<const std::int16_t> offsets) {
+                                    std::span<const std::uint32_t> ranges) {
   if (ranges.size() != 2 * static_cast<std::size_t>(a.rows))
     throw Error("gauss_seidel_forward_from_zero: the row ranges do not match the matrix");
+  check_values(a, val32, "gauss_seidel_forward_from_zero");
   if (val32.empty())
-    sweep_columns<true, true>(a, a.val.data(), inv_diag, b, x, blocks, offsets, ranges.data(),
-                              "gauss_seidel_forward_from_zero");
+    sweep<true, true>(a, a.val.data(), inv_diag, b, x, blocks, ranges.data());
   else
-    sweep_columns<true, true>(a, val32.data(), inv_diag, b, x, blocks, offsets, ranges.data(),
-                              "gauss_seidel_forward_from_zero");
+    sweep<true, true>(a, val32.data(), inv_diag, b, x, blocks, ranges.data());
 }
 
 }  // namespace pamg

@@ -42,6 +42,15 @@ inline std::vector<double> random_vector(std::size_t n, unsigned seed) {
   return v;
 }
 
+// 1 / a_ii per row (0 where a row has no diagonal entry): the smoother tests' inv_diag.
+inline std::vector<double> inverse_diagonal(const CsrMatrix& a) {
+  std::vector<double> inv(a.rows);
+  for (index_t i = 0; i < a.rows; ++i)
+    for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k)
+      if (a.col[k] == i) inv[i] = 1 / a.val[k];
+  return inv;
+}
+
 // The 5-point Laplacian with zero row sums (pure Neumann): singular, constants in its kernel.
 inline CsrMatrix neumann_laplacian(index_t nx) {
   CsrMatrix a = gallery::poisson2d(nx, nx);

@@ -16,15 +16,8 @@
 
 namespace {
 
+using pamg::testing::inverse_diagonal;
 using pamg::testing::random_vector;
-
-std::vector<double> inverse_diagonal(const pamg::CsrMatrix& a) {
-  std::vector<double> inv(a.rows);
-  for (pamg::index_t i = 0; i < a.rows; ++i)
-    for (pamg::offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k)
-      if (a.col[k] == i) inv[i] = 1 / a.val[k];
-  return inv;
-}
 
 // The entries of each row in a random order, and a few one-way couplings added far away (a
 // pattern that is not symmetric, columns in every block).

@@ -58,21 +58,14 @@ void gauss_seidel_backward(const CsrView& a, std::span<const double> inv_diag,
                            std::span<const double> b, std::span<double> x,
                            const SmootherBlocks& blocks);
 // The same sweeps reading the values from val32 (a's values in single precision; the structure
-// is a's; empty: a's double values); sums and x in double. offsets (empty, or row_offsets16(a)):
-// the columns read from those 2-byte offsets in place of a.col, bitwise the same sweep.
+// is a's; empty: a's double values; another size than a's entries: pamg::Error); sums and x in
+// double.
 void gauss_seidel_forward(const CsrView& a, std::span<const float> val32,
                           std::span<const double> inv_diag, std::span<const double> b,
-                          std::span<double> x, const SmootherBlocks& blocks,
-                          std::span<const std::int16_t> offsets = {});
+                          std::span<double> x, const SmootherBlocks& blocks);
 void gauss_seidel_backward(const CsrView& a, std::span<const float> val32,
                            std::span<const double> inv_diag, std::span<const double> b,
-                           std::span<double> x, const SmootherBlocks& blocks,
-                           std::span<const std::int16_t> offsets = {});
-// a's columns as offsets from their rows, offsets[k] = col[k] - i for the entries k of row i,
-// or empty when one of them does not fit in 16 bits (a row coupled to one 32 768 rows away or
-// more: the ordering decides; the seed's grid order has at most 2 001). The sweeps above then
-// read 2 bytes a column in place of 4: on the seed's level 0, 6 bytes an entry in place of 8.
-detail::HugeBuffer<std::int16_t> row_offsets16(const CsrView& a);
+                           std::span<double> x, const SmootherBlocks& blocks);
 
 // The first forward sweep of a cycle starts from x = 0: a row's sum then needs only its entries
 // whose columns the sweep relaxes before the row (the rest multiply zeros). Per row i, the range
@@ -84,8 +77,7 @@ detail::HugeVector<std::uint32_t> first_sweep_ranges(const CsrView& a, const Smo
 void gauss_seidel_forward_from_zero(const CsrView& a, std::span<const float> val32,
                                     std::span<const double> inv_diag, std::span<const double> b,
                                     std::span<double> x, const SmootherBlocks& blocks,
-                                    std::span<const std::uint32_t> ranges,
-                                    std::span<const std::int16_t> offsets = {});
+                                    std::span<const std::uint32_t> ranges);
 
 struct RestrictedUpper;  // cycle_kernels.hpp
 struct KCycleParts;      // cycle_kernels.hpp
@@ -133,7 +125,6 @@ class KCycle final : public Preconditioner {
     long long matrix_passes = 0;      // sweeps, residuals and products over the level's matrix
     long long restricted_passes = 0;  // products with the level's restricted upper part
     long long first_sweep_passes = 0;  // forward sweeps from zero on the first-sweep ranges
-    long long sweep_passes = 0;  // of matrix_passes, the full sweeps (columns: sweep_column_bytes)
     double vector_bytes = 0;
   };
   const std::vector<LevelCount>& counts() const { return counts_; }
@@ -143,10 +134,8 @@ class KCycle final : public Preconditioner {
   // One forward sweep from zero on level k's first-sweep ranges: the entries in the ranges
   // (values, columns), the row pointers and the ranges (0 when the level has none).
   double first_sweep_bytes(int k) const;
-  // Bytes a column of level k's sweeps reads: 2 where row_offsets16 fit, else 4.
-  double sweep_column_bytes(int k) const;
-  // What the cycle stores beside the hierarchy at level k: the restricted upper part, the
-  // first-sweep ranges and the sweeps' 16-bit column offsets.
+  // What the cycle stores beside the hierarchy at level k: the restricted upper part and the
+  // first-sweep ranges.
   double memory_bytes(int k) const;
   // The construction's phases (colouring, lines, restricted upper parts, first-sweep ranges,
   // training) per level, timed as HierarchyInfo::setup_profile times the hierarchy's.
@@ -205,9 +194,6 @@ class KCycle final : public Preconditioner {
   // (fused path only), and the entries they hold.
   std::vector<detail::HugeVector<std::uint32_t>> first_ranges_;
   std::vector<offset_t> first_range_entries_;
-  // Per level without lines, the columns as 16-bit offsets from the row (row_offsets16) for the
-  // sweeps, or empty where one does not fit (the sweeps then read a.col).
-  std::vector<detail::HugeBuffer<std::int16_t>> offsets16_;
   std::vector<LevelCount> counts_;
   std::vector<FixedCorrection> fixed_;  // per level, with CycleParams::fixed_coefficients
   bool training_ = false;
