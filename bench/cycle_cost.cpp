@@ -10,6 +10,7 @@
 // load. One CSV row per problem and path, and one per problem, path and level (--levels-csv).
 //   OMP_NUM_THREADS=1 pamg-bench cycle-cost --problems mps2d-jitter,poisson2d,poisson3d
 //       --n 1000000 --csv bench/results/cycle_cost_t1.csv
+// --auto measures the cycle of --precond auto --solver auto instead of the plain defaults.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -47,6 +48,10 @@ struct CycleCostOptions {
   int solve_repeats = 3;
   double stream_mb = 256;  // per array
   std::string csv, levels_csv, commit;
+  // The cycle pamg::Solver builds for --precond auto --solver auto on a symmetric matrix
+  // (solver.cpp: quality pairing, the line smoother), in place of the plain defaults. The solve
+  // stays BiCGSTAB, as the iteration's byte model below is BiCGSTAB's.
+  bool auto_settings = false;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -139,6 +144,9 @@ int run_cycle_cost(const CycleCostOptions& o) {
   const Stream st = measure_stream(o.stream_mb, o.repeats);
   fmt::print("stream: copy {:.2f} GB/s, triad {:.2f} GB/s\n", st.copy * 1e-9, st.triad * 1e-9);
   CsvComments comments = machine_comments("pamg-bench cycle-cost", m);
+  comments.push_back({"settings", o.auto_settings ? "auto's cycle (--auto: quality pairing, line "
+                                                    "smoother on a symmetric matrix)"
+                                                  : "plain defaults"});
   comments.push_back({"model", "bytes = matrix passes x (nnz (value + 4) + 8 (rows + 1)) + "
                                "restricted passes x P^T U bytes + first-sweep passes x (entries "
                                "in the ranges (value + 4) + 16 rows) + vectors (8 per double read or "
@@ -171,7 +179,12 @@ int run_cycle_cost(const CycleCostOptions& o) {
     const std::string& name = names[pi];
     const bool from_file = !o.matrix.empty() && pi == 0;
     const CsrMatrix a = from_file ? read_matrix(o.matrix) : make_matrix(name, o.n);
-    const Params params;
+    Params params;
+    if (o.auto_settings && is_symmetric(a.view())) {
+      params.hierarchy.aggregation.kind = AggregationKind::quality;
+      params.hierarchy.symmetry = Symmetry::symmetric;
+      params.cycle.line_smoother = true;
+    }
     Hierarchy h(a.view(), params.hierarchy);
     // The cycle's own construction: the smoother's colouring and the restricted upper parts;
     // with two pre-smoothing sweeps it builds no restricted parts (the colouring alone).
@@ -327,6 +340,9 @@ void add_cycle_cost(CLI::App& app, int& exit_code) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--csv", o->csv, "output CSV")->required();
   sub->add_option("--levels-csv", o->levels_csv, "per-level passes and bytes CSV");
+  sub->add_flag("--auto", o->auto_settings,
+               "--precond auto --solver auto's cycle for a symmetric matrix (quality pairing, "
+               "line smoother; the solve stays BiCGSTAB) instead of the plain defaults");
   sub->add_option("--commit", o->commit, "commit for the CSV header (default: configure time)");
   sub->callback([o, &exit_code] { exit_code = run_cycle_cost(*o); });
 }

@@ -1,6 +1,7 @@
 // Multicolour block Gauss-Seidel (see kcycle.hpp).
 #include <algorithm>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -187,16 +188,35 @@ void gauss_seidel_backward(const CsrView& a, std::span<const double> inv_diag,
   sweep<false, false>(a, a.val.data(), inv_diag, b, x, blocks);
 }
 
+namespace {
+// val32 empty: a's double values (the float overloads read through a null pointer before
+// session 14); else one value per entry of a.
+void check_values(const CsrView& a, std::span<const float> val32, const char* who) {
+  if (!val32.empty() && val32.size() != static_cast<std::size_t>(a.nnz()))
+    throw Error(std::string(who) + ": " + std::to_string(val32.size()) +
+                " single-precision values for a matrix of " + std::to_string(a.nnz()) +
+                " entries");
+}
+}  // namespace
+
 void gauss_seidel_forward(const CsrView& a, std::span<const float> val32,
                           std::span<const double> inv_diag, std::span<const double> b,
                           std::span<double> x, const SmootherBlocks& blocks) {
-  sweep<true, false>(a, val32.data(), inv_diag, b, x, blocks);
+  check_values(a, val32, "gauss_seidel_forward");
+  if (val32.empty())
+    sweep<true, false>(a, a.val.data(), inv_diag, b, x, blocks);
+  else
+    sweep<true, false>(a, val32.data(), inv_diag, b, x, blocks);
 }
 
 void gauss_seidel_backward(const CsrView& a, std::span<const float> val32,
                            std::span<const double> inv_diag, std::span<const double> b,
                            std::span<double> x, const SmootherBlocks& blocks) {
-  sweep<false, false>(a, val32.data(), inv_diag, b, x, blocks);
+  check_values(a, val32, "gauss_seidel_backward");
+  if (val32.empty())
+    sweep<false, false>(a, a.val.data(), inv_diag, b, x, blocks);
+  else
+    sweep<false, false>(a, val32.data(), inv_diag, b, x, blocks);
 }
 
 detail::HugeVector<std::uint32_t> first_sweep_ranges(const CsrView& a, const SmootherBlocks& sb) {
@@ -225,6 +245,7 @@ void gauss_seidel_forward_from_zero(const CsrView& a, std::span<const float> val
                                     std::span<const std::uint32_t> ranges) {
   if (ranges.size() != 2 * static_cast<std::size_t>(a.rows))
     throw Error("gauss_seidel_forward_from_zero: the row ranges do not match the matrix");
+  check_values(a, val32, "gauss_seidel_forward_from_zero");
   if (val32.empty())
     sweep<true, true>(a, a.val.data(), inv_diag, b, x, blocks, ranges.data());
   else

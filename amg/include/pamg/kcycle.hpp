@@ -58,7 +58,8 @@ void gauss_seidel_backward(const CsrView& a, std::span<const double> inv_diag,
                            std::span<const double> b, std::span<double> x,
                            const SmootherBlocks& blocks);
 // The same sweeps reading the values from val32 (a's values in single precision; the structure
-// is a's); sums and x in double.
+// is a's; empty: a's double values; another size than a's entries: pamg::Error); sums and x in
+// double.
 void gauss_seidel_forward(const CsrView& a, std::span<const float> val32,
                           std::span<const double> inv_diag, std::span<const double> b,
                           std::span<double> x, const SmootherBlocks& blocks);
