@@ -101,3 +101,27 @@ TEST(MemoryReuse, WorkspaceKeepsItsCapacityWhenTheSizeChangesALittle) {
 }
 
 }  // namespace
+
+// HugeVector's growth without a value default-initialises (huge_vector.hpp): no pass that the
+// first real write repeats. Growing back into capacity that held 7s leaves the 7s (a
+// std::vector's value-initialisation writes 0s, and then this test fails; the standard calls
+// the grown values indeterminate, and what is read here is the bytes left in the storage);
+// growth with a value, push_back and the sized constructor with a value write what they are given.
+TEST(MemoryReuse, HugeVectorGrowsWithoutAFill) {
+  const std::size_t n = std::size_t{1} << 20;  // 8 MB of doubles: huge_page_alloc's large path
+  pamg::detail::HugeVector<double> v(n, 7.0);
+  const double* data = v.data();
+  v.clear();
+  v.resize(n);
+  ASSERT_EQ(v.data(), data);  // the same storage: no reallocation in between
+  std::size_t sevens = 0;
+  for (double x : v) sevens += x == 7.0 ? 1 : 0;
+  EXPECT_EQ(sevens, n);
+  v.clear();
+  v.resize(n, 0.0);
+  for (std::size_t i = 0; i < n; i += 4099) ASSERT_EQ(v[i], 0.0) << i;
+  v.push_back(2.5);
+  EXPECT_EQ(v.back(), 2.5);
+  const pamg::detail::HugeVector<int> w(5, 3);
+  EXPECT_EQ(std::vector<int>(w.begin(), w.end()), std::vector<int>(5, 3));
+}

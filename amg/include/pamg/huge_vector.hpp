@@ -5,7 +5,11 @@
 // to rewrite them). Arrays of 4 MB and more are aligned to 2 MB and advised as huge pages
 // (Linux, THP "madvise" or "always"); smaller ones are plain allocations.
 #include <cstddef>
+#include <memory>
+#include <new>
 #include <span>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace pamg::detail {
@@ -13,6 +17,13 @@ namespace pamg::detail {
 void* huge_page_alloc(std::size_t bytes);
 void huge_page_free(void* p) noexcept;
 
+// Growth without a value is default-initialisation: HugeVector<double> v(n) and v.resize(n)
+// leave the new numbers undefined (a std::vector would zero them). Every such growth here is
+// written in full before it is read (session 14's audit: restricted_upper's col/val/val32, the
+// first sweep's ranges, galerkin_values' upper parts, the coarse right-hand side, train()'s
+// vectors). The zero fill was a pass that the real write repeats: in a process's first setup
+// the first touch of the pages, in later ones 5-6 ms of memset at 10^6 rows (perf).
+// Give a value for a filled array: v.resize(n, 0.0), v.assign(n, 0), HugeVector<T>(n, T{}).
 template <class T>
 struct HugePageAllocator {
   using value_type = T;
@@ -21,6 +32,14 @@ struct HugePageAllocator {
   HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
   T* allocate(std::size_t n) { return static_cast<T*>(huge_page_alloc(n * sizeof(T))); }
   void deallocate(T* p, std::size_t) noexcept { huge_page_free(p); }
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    std::construct_at(p, std::forward<Args>(args)...);
+  }
   template <class U>
   bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
 };
