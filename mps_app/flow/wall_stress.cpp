@@ -95,6 +95,8 @@ struct Fit {
   Eigen::Matrix<double, kVelocityBasis<D>, kVelocityBasis<D>> mv;
   Eigen::Matrix<double, kVelocityBasis<D>, D> bv;
   int count = 0;
+  double nearest = 0.0;  // the nearest visible particle's pressure, at distance
+  double nearest_distance = 0.0;
 };
 
 template <int D, class Range>
@@ -106,6 +108,7 @@ Fit<D> accumulate(const pp::Vec<D>& q, const pp::Vec<D>& n, const pp::Vec<D>& uw
   f.bp.setZero();
   f.mv.setZero();
   f.bv.setZero();
+  f.nearest_distance = rs;
   const pp::Vec<D> xw = q + lift * n;
   for (index_t j : candidates) {
     const auto sj = static_cast<std::size_t>(j);
@@ -126,9 +129,21 @@ Fit<D> accumulate(const pp::Vec<D>& q, const pp::Vec<D>& n, const pp::Vec<D>& uw
       f.mv += w * bvj * bvj.transpose();
       f.bv += w * bvj * (u[sj] - uw).transpose();
     }
+    if (r < f.nearest_distance) f.nearest_distance = r, f.nearest = p[sj];
     ++f.count;
   }
   return f;
+}
+
+// The wall pressure of fit f by the chosen reading (lp: the quadratic fit's factorisation).
+template <int D, class Ldlt>
+double wall_value(const Fit<D>& f, const Ldlt& lp, PressureFit how) {
+  if (how == PressureFit::nearest) return f.nearest;
+  if (how == PressureFit::linear) {
+    const Eigen::Matrix<double, D + 1, D + 1> m = f.mp.template topLeftCorner<D + 1, D + 1>();
+    return m.ldlt().solve(f.bp.template head<D + 1>())[0];
+  }
+  return lp.solve(f.bp)[0];
 }
 
 template <int D>
@@ -197,7 +212,7 @@ WallStress<D> wall_stress(const pp::Walls<D>& walls, std::span<const index_t> po
       state[sk] = 1;
       continue;
     }
-    const double pw = lp.solve(f.bp)[0];
+    const double pw = wall_value<D>(f, lp, o.pressure_fit);
     const Eigen::Matrix<double, kVelocityBasis<D>, D> c = lv.solve(f.bv);
     // grad u: G(i, k) = du_i/dx_k = c(k, i) / rs.
     const Eigen::Matrix<double, D, D> g = c.template topRows<D>().transpose() / rs;
@@ -241,7 +256,7 @@ bool wall_pressure(const pp::Walls<D>& walls, const pp::Vec<D>& point, const pp:
   if (f.count < o.min_points) return false;
   const Eigen::LDLT<decltype(f.mp)> lp(f.mp);
   if (lp.info() != Eigen::Success || lp.rcond() < 1e-12) return false;
-  pressure = lp.solve(f.bp)[0];
+  pressure = wall_value<D>(f, lp, o.pressure_fit);
   return true;
 }
 

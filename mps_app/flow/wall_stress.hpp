@@ -25,6 +25,13 @@
 
 namespace pamg::mps::flow {
 
+// How the wall pressure at a quadrature point is read from the liquid in front of it.
+enum class PressureFit {
+  quadratic,  // the weighted quadratic fit, evaluated at the wall (the default)
+  linear,     // the weighted linear fit, evaluated at the wall
+  nearest,    // the nearest visible particle's pressure (no extrapolation)
+};
+
 template <int D>
 struct WallStressOptions {
   double radius = 0.0;     // of the fits (about the operators' radius, 3 l0)
@@ -34,6 +41,7 @@ struct WallStressOptions {
   particles::Vec<D> centre = particles::Vec<D>::Zero();  // of the torque (3D: a point on the axis)
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();       // 3D only; 2D turns about z
   int min_points = 12;     // fewer visible particles in front: the point is skipped
+  PressureFit pressure_fit = PressureFit::quadratic;
   // Whether a point (just in front of a polygon) is in the liquid; default: everywhere.
   std::function<bool(const particles::Vec<D>&)> wetted;
 };

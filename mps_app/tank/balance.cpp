@@ -7,12 +7,14 @@
 
 #include "pamg/error.hpp"
 #include "pamg/particles/output.hpp"
+#include "tank/impeller_parts.hpp"
 #include "tank/run.hpp"
 
 namespace pamg::mps::tank {
 
-Torque tank_torque(const Scene& s, const TankState& st) {
-  const TorqueOptions o = torque_options(s, st);
+Torque tank_torque(const Scene& s, const TankState& st) { return tank_torque(st, torque_options(s, st)); }
+
+Torque tank_torque(const TankState& st, const TorqueOptions& o) {
   const TankGeometry& g = st.geometry;
   std::vector<index_t> tank;
   for (index_t q = 0; q < g.walls.size(); ++q)
@@ -110,6 +112,21 @@ TorqueBalance torque_balance(const Scene& s, const std::string& dir) {
     out["tank_parts"][name] = {{"total", t.total}, {"pressure", t.pressure}, {"viscous", t.viscous},
                                {"area", t.area}, {"skipped_area", t.skipped_area}};
   out["baffles_nearest_pressure"] = b.baffles_nearest_pressure;
+  // The impeller's drive torque from the wall stresses by part, with each reading of the wall
+  // pressure (issue 10: which part, and whether the fit or the field, is off), and Np Re per N m.
+  out["np_re_per_drive_torque"] = power_number(power(s.speed, 1.0), s.density, s.speed, s.swept_diameter()) * s.reynolds;
+  for (const auto& [fit, how] : {std::pair{"quadratic", flow::PressureFit::quadratic},
+                                 {"linear", flow::PressureFit::linear},
+                                 {"nearest", flow::PressureFit::nearest}}) {
+    TorqueOptions o = torque_options(s, st);
+    o.pressure_fit = how;
+    const Torque on_tank = tank_torque(st, o);
+    out["tank_by_fit"][fit] = {{"pressure", on_tank.pressure}, {"viscous", on_tank.viscous}};
+    for (const auto& [name, t] : impeller_torque_parts(st, o))
+      out["impeller_drive_parts"][fit][name] = {{"pressure", -t.pressure}, {"viscous", -t.viscous},
+                                                {"area", t.area}, {"skipped_area", t.skipped_area},
+                                                {"dry_area", t.dry_area}};
+  }
   std::ofstream(dir + "/torque_balance.json") << out.dump(2) << "\n";
   return b;
 }

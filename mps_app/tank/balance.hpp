@@ -35,6 +35,8 @@ double baffles_nearest_pressure_torque(const Scene& s, const TankState& state);
 // The liquid's torque about +z on the tank, bottom, lid and baffles (body 0) from the wall
 // stresses of the state's field (the same fits as the impeller's).
 Torque tank_torque(const Scene& s, const TankState& state);
+// The same with other fit options (another reading of the wall pressure).
+Torque tank_torque(const TankState& state, const TorqueOptions& o);
 
 // Reads DIR/summary.json (revolutions) and DIR/liquid_final.csv of `pamg-mps tank` with scene s,
 // turns the impeller to where the run ended, and measures both torques. Writes
