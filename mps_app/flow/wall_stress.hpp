@@ -10,6 +10,8 @@
 // (1 - r/radius)^2:
 //  - pressure: a quadratic fit p_j = a + b . (x_j - x_w) + (x_j - x_w)^T C (x_j - x_w), evaluated
 //    at x_w (a linear one is biased by the curvature of p over the fit radius: wall_stress.cpp);
+//    or, by pressure_fit, a linear fit or the nearest visible particle's pressure (on the tank's
+//    thin blades the quadratic fit is wider than the blade: docs/history/tank-log.md, session 14);
 //  - velocity: a quadratic fit of u_j - u_wall(x_w) without a constant term (no-slip: the
 //    liquid moves with the wall at x_w), whose linear part is grad u at the wall.
 // Quadrature: 2D: each segment cut into equal pieces under the spacing, one point at each
