@@ -12,7 +12,9 @@
 
 namespace pamg::mps::tank {
 
-Torque tank_torque(const Scene& s, const TankState& st) { return tank_torque(st, torque_options(s, st)); }
+Torque tank_torque(const Scene& s, const TankState& st) {
+  return tank_torque(st, torque_options(s, st));
+}
 
 Torque tank_torque(const TankState& st, const TorqueOptions& o) {
   const TankGeometry& g = st.geometry;
@@ -114,7 +116,8 @@ TorqueBalance torque_balance(const Scene& s, const std::string& dir) {
   out["baffles_nearest_pressure"] = b.baffles_nearest_pressure;
   // The impeller's drive torque from the wall stresses by part, with each reading of the wall
   // pressure (issue 10: which part, and whether the fit or the field, is off), and Np Re per N m.
-  out["np_re_per_drive_torque"] = power_number(power(s.speed, 1.0), s.density, s.speed, s.swept_diameter()) * s.reynolds;
+  out["np_re_per_drive_torque"] =
+      power_number(power(s.speed, 1.0), s.density, s.speed, s.swept_diameter()) * s.reynolds;
   for (const auto& [fit, how] : {std::pair{"quadratic", flow::PressureFit::quadratic},
                                  {"linear", flow::PressureFit::linear},
                                  {"nearest", flow::PressureFit::nearest}}) {
@@ -123,8 +126,10 @@ TorqueBalance torque_balance(const Scene& s, const std::string& dir) {
     const Torque on_tank = tank_torque(st, o);
     out["tank_by_fit"][fit] = {{"pressure", on_tank.pressure}, {"viscous", on_tank.viscous}};
     for (const auto& [name, t] : impeller_torque_parts(st, o))
-      out["impeller_drive_parts"][fit][name] = {{"pressure", -t.pressure}, {"viscous", -t.viscous},
-                                                {"area", t.area}, {"skipped_area", t.skipped_area},
+      out["impeller_drive_parts"][fit][name] = {{"pressure", -t.pressure},
+                                                {"viscous", -t.viscous},
+                                                {"area", t.area},
+                                                {"skipped_area", t.skipped_area},
                                                 {"dry_area", t.dry_area}};
   }
   std::ofstream(dir + "/torque_balance.json") << out.dump(2) << "\n";

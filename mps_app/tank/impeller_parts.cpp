@@ -15,9 +15,11 @@ Eigen::Vector3d centroid(const pp::Walls<3>& walls, index_t q) {
 
 }  // namespace
 
-std::vector<std::pair<std::string, std::vector<index_t>>> impeller_part_polygons(const TankGeometry& g) {
+std::vector<std::pair<std::string, std::vector<index_t>>> impeller_part_polygons(
+    const TankGeometry& g) {
   std::vector<std::pair<std::string, std::vector<index_t>>> r = {
-      {"blade faces", {}}, {"blade edges", {}}, {"disk faces", {}}, {"disk rim", {}}, {"hub", {}}, {"shaft", {}}};
+      {"blade faces", {}}, {"blade edges", {}}, {"disk faces", {}},
+      {"disk rim", {}},    {"hub", {}},         {"shaft", {}}};
   for (const auto& part : g.parts) {
     if (part.body != g.impeller_body) continue;
     for (index_t q = part.first; q < part.last; ++q) {
@@ -40,10 +42,12 @@ std::vector<std::pair<std::string, std::vector<index_t>>> impeller_part_polygons
   return r;
 }
 
-std::vector<std::pair<std::string, Torque>> impeller_torque_parts(const TankState& st, const TorqueOptions& o) {
+std::vector<std::pair<std::string, Torque>> impeller_torque_parts(const TankState& st,
+                                                                  const TorqueOptions& o) {
   std::vector<std::pair<std::string, Torque>> r;
   for (const auto& [name, list] : impeller_part_polygons(st.geometry))
-    r.emplace_back(name, wall_torque(st.geometry.walls, list, st.position, st.velocity, st.pressure, o));
+    r.emplace_back(name,
+                   wall_torque(st.geometry.walls, list, st.position, st.velocity, st.pressure, o));
   return r;
 }
 

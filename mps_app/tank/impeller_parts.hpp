@@ -18,9 +18,11 @@
 namespace pamg::mps::tank {
 
 // The impeller's polygons sorted into the parts above, in that order (each name once, maybe empty).
-std::vector<std::pair<std::string, std::vector<index_t>>> impeller_part_polygons(const TankGeometry& g);
+std::vector<std::pair<std::string, std::vector<index_t>>> impeller_part_polygons(
+    const TankGeometry& g);
 
 // The liquid's torque on each part of the impeller, with the options o (the run's by default).
-std::vector<std::pair<std::string, Torque>> impeller_torque_parts(const TankState& state, const TorqueOptions& o);
+std::vector<std::pair<std::string, Torque>> impeller_torque_parts(const TankState& state,
+                                                                  const TorqueOptions& o);
 
 }  // namespace pamg::mps::tank

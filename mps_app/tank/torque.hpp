@@ -9,8 +9,8 @@
 // The wall values come from the liquid particles in front of each quadrature point x_w that
 // can see it (line of sight through the polygon index), by weighted least squares, weight
 // (1 - r/radius)^2:
-//  - pressure: a quadratic fit p_j = a + b . (x_j - x_w) + (x_j - x_w)^T C (x_j - x_w), evaluated at
-//    x_w (TorqueOptions::pressure_fit: or linear, or the nearest particle's);
+//  - pressure: a quadratic fit p_j = a + b . (x_j - x_w) + (x_j - x_w)^T C (x_j - x_w),
+//    evaluated at x_w (TorqueOptions::pressure_fit: or linear, or the nearest particle's);
 //  - velocity: a quadratic fit of u_j - u_wall(x_w) without a constant term (no-slip: the
 //    liquid moves with the wall at x_w), whose linear part is grad u at the wall.
 // Quadrature: each polygon is cut into triangles (a fan), each triangle by halving its longest

@@ -43,8 +43,8 @@ double exact_blade_torque(const tank::TankGeometry& g) {
   double torque = 0.0;
   const auto parts = tank::impeller_part_polygons(g);  // kept: a range-for over [0] would dangle
   for (index_t q : parts[0].second) {
-    const V3 n = g.walls.normal(q), v0 = g.walls.vertex(q, 0), v1 = g.walls.vertex(q, 1), v2 = g.walls.vertex(q, 2),
-             v3 = g.walls.vertex(q, 3);
+    const V3 n = g.walls.normal(q), v0 = g.walls.vertex(q, 0), v1 = g.walls.vertex(q, 1),
+             v2 = g.walls.vertex(q, 2), v3 = g.walls.vertex(q, 3);
     const int m = 400;
     const double da = 0.5 * ((v2 - v0).cross(v3 - v1)).norm() / (m * m);
     for (int a = 0; a < m; ++a)
@@ -82,7 +82,8 @@ TEST(ImpellerParts, ThePartsCoverTheImpellerOnce) {
     EXPECT_FALSE(list.empty()) << name;
     for (index_t q : list) ++seen[static_cast<std::size_t>(q)];
   }
-  for (index_t q : st.geometry.impeller_polygons()) EXPECT_EQ(seen[static_cast<std::size_t>(q)], 1) << q;
+  for (index_t q : st.geometry.impeller_polygons())
+    EXPECT_EQ(seen[static_cast<std::size_t>(q)], 1) << q;
   EXPECT_EQ(parts[0].second.size(), 12u);  // two faces a blade
 }
 
@@ -140,8 +141,8 @@ TEST(ImpellerParts, TheTanksImpellerOnItsLayoutAddsUpAndARigidRotationHasNoVisco
       tank::TorqueOptions o = tank::torque_options(s, st);
       o.pressure_fit = fit;
       const auto parts = tank::impeller_torque_parts(st, o);
-      const auto whole = tank::wall_torque(st.geometry.walls, st.geometry.impeller_polygons(), st.position,
-                                           st.velocity, st.pressure, o);
+      const auto whole = tank::wall_torque(st.geometry.walls, st.geometry.impeller_polygons(),
+                                           st.position, st.velocity, st.pressure, o);
       double pressure = 0.0, viscous = 0.0, area = 0.0, skipped = 0.0;
       for (const auto& [name, t] : parts) {
         pressure += t.pressure;
@@ -156,10 +157,12 @@ TEST(ImpellerParts, TheTanksImpellerOnItsLayoutAddsUpAndARigidRotationHasNoVisco
       EXPECT_NEAR(area, whole.area, 1e-12 * whole.area) << particles << " fit " << f;
       // Only the blade faces carry a pressure torque about the axis (the other normals are
       // radial or axial).
-      EXPECT_NEAR(parts[0].second.pressure, pressure, 1e-2 * std::abs(exact)) << particles << " fit " << f;
+      EXPECT_NEAR(parts[0].second.pressure, pressure, 1e-2 * std::abs(exact))
+          << particles << " fit " << f;
       EXPECT_LT(std::abs(viscous), 1e-6 * std::abs(exact)) << particles << " fit " << f;
-      std::printf("particles %ld fit %d: blade faces' pressure torque %.5f = %.3f of the exact %.5f\n", particles,
-                  f, parts[0].second.pressure, parts[0].second.pressure / exact, exact);
+      std::printf(
+          "particles %ld fit %d: blade faces' pressure torque %.5f = %.3f of the exact %.5f\n",
+          particles, f, parts[0].second.pressure, parts[0].second.pressure / exact, exact);
     }
   }
 }
