@@ -10,6 +10,8 @@
 // (1 - r/radius)^2:
 //  - pressure: a quadratic fit p_j = a + b . (x_j - x_w) + (x_j - x_w)^T C (x_j - x_w), evaluated
 //    at x_w (a linear one is biased by the curvature of p over the fit radius: wall_stress.cpp);
+//    or, by pressure_fit, a linear fit or the nearest visible particle's pressure (on the tank's
+//    thin blades the quadratic fit is wider than the blade: docs/history/tank-log.md, session 14);
 //  - velocity: a quadratic fit of u_j - u_wall(x_w) without a constant term (no-slip: the
 //    liquid moves with the wall at x_w), whose linear part is grad u at the wall.
 // Quadrature: 2D: each segment cut into equal pieces under the spacing, one point at each
@@ -25,6 +27,13 @@
 
 namespace pamg::mps::flow {
 
+// How the wall pressure at a quadrature point is read from the liquid in front of it.
+enum class PressureFit {
+  quadratic,  // the weighted quadratic fit, evaluated at the wall (the default)
+  linear,     // the weighted linear fit, evaluated at the wall
+  nearest,    // the nearest visible particle's pressure (no extrapolation)
+};
+
 template <int D>
 struct WallStressOptions {
   double radius = 0.0;     // of the fits (about the operators' radius, 3 l0)
@@ -34,6 +43,7 @@ struct WallStressOptions {
   particles::Vec<D> centre = particles::Vec<D>::Zero();  // of the torque (3D: a point on the axis)
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();       // 3D only; 2D turns about z
   int min_points = 12;     // fewer visible particles in front: the point is skipped
+  PressureFit pressure_fit = PressureFit::quadratic;
   // Whether a point (just in front of a polygon) is in the liquid; default: everywhere.
   std::function<bool(const particles::Vec<D>&)> wetted;
 };
