@@ -10,7 +10,8 @@ min, max) and through the two control cylinders, (stress route + convective flux
 their mean, the mean dL/dt inside each (the change of the angular momentum over that revolution:
 zero for a periodic flow, tank/moving_control.hpp), the convective share; the largest |torque| in
 the last revolution over the one before (bounded: about 1), the largest dp_max and p_max, mean and
-largest PPE and viscous iterations. Printed too.
+largest PPE and viscous iterations; the pressure anchor and summary.json's own np_re (session 14:
+the cylinders' value, np_re_route) where the run wrote them. Printed too.
 """
 import csv
 import json
@@ -22,11 +23,15 @@ def last_revolution(rows, end):
     return [r for r in rows if float(r["revolutions"]) > end - 1.0 + 1e-9]
 
 
-def theta_of(d):
+def scene_value(d, key, default):
     for line in open(os.path.join(d, "scene.toml")):
-        if line.startswith("pressure_keep"):
-            return float(line.split("=")[1])
-    return 1.0
+        if line.startswith(key):
+            return line.split("=")[1].split("#")[0].strip().strip('"')
+    return default
+
+
+def theta_of(d):
+    return float(scene_value(d, "pressure_keep", 1.0))
 
 
 def summarise(d):
@@ -49,7 +54,8 @@ def summarise(d):
     growth = (max(abs(float(r["torque"])) for r in w) / max(abs(float(r["torque"])) for r in before)
               if before else float("nan"))
     mw = last_revolution(m, float(m[-1]["revolutions"]))
-    out = {"dir": d, "pressure_keep": s.get("pressure_keep", 1.0),
+    anchor = s.get("pressure_anchor") or scene_value(d, "pressure_anchor", "particle")
+    out = {"dir": d, "pressure_keep": s.get("pressure_keep", 1.0), "pressure_anchor": anchor,
            "incremental": s.get("incremental_pressure", False), "particles": s["particles"],
            "steps": s["steps"], "revolutions": round(s["revolutions"], 3), "steady": s["steady"],
            "np_re_wall_mean": sum(wall) / len(wall), "np_re_wall_min": min(wall), "np_re_wall_max": max(wall)}
@@ -74,6 +80,7 @@ def summarise(d):
     out["viscous_iterations_mean"] = s["viscous_iterations"]
     out["viscous_iterations_max"] = max(int(r["viscous_iterations"]) for r in m)
     out["seconds_per_step"] = s["seconds_per_step"]
+    out["np_re_summary"] = s.get("np_re", float("nan")) if "np_re_route" in s else float("nan")
     return out
 
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "flow/consistent_source.hpp"
 #include "flow/implicit_operator.hpp"
 #include "flow/ppe_rows.hpp"
 #include "pamg/error.hpp"
@@ -247,9 +248,19 @@ FlowStepInfo FlowSolver<D>::step() {
   }
   std::vector<double> rhs(un, 0.0), sol(p_);
   if (P.incremental) std::fill(sol.begin(), sol.end(), 0.0);  // phi's guess
+  // consistent_source: the pinned particle's own PDE right-hand side (its row is the pin's).
+  const bool consistent = P.consistent_source && info.surface == 0;
+  index_t anchor = -1;
+  if (consistent) {
+    const auto pinned = std::count(fixed.begin(), fixed.end(), std::uint8_t{1});
+    if (pinned > 1)
+      throw Error("flow: consistent_source needs one pinned particle (a closed volume), got " + std::to_string(pinned));
+    anchor = pinned == 1 ? static_cast<index_t>(std::find(fixed.begin(), fixed.end(), std::uint8_t{1}) - fixed.begin()) : 0;
+  }
+  double anchor_rhs = 0.0;
   for (index_t i = 0; i < n; ++i) {
     const auto si = static_cast<std::size_t>(i);
-    if (surface_[si] || (!outlet_.empty() && outlet_[si])) {
+    if (i != anchor && (surface_[si] || (!outlet_.empty() && outlet_[si]))) {
       fixed[si] = 1;
       double depth_force = 0.0;
       if (surface_[si] && outward[si].norm() > 0.0) depth_force = std::max(0.0, -P.gravity.dot(outward[si].normalized()));
@@ -282,6 +293,12 @@ FlowStepInfo FlowSolver<D>::step() {
         wall_row = wall_row || j >= un;
       }
       if (!(P.stabilisation_interior && wall_row)) div -= P.pressure_stabilisation * l0 * l0 / (P.rho * P.nu) * lp;
+    }
+    if (i == anchor) {
+      anchor_rhs = given ? 0.0 : -(P.rho / dt) * div + density[si];
+      fixed[si] = 1;
+      rhs[si] = sol[si] = P.incremental ? -theta(si) * p_[si] : 0.0;  // as an outlet's (p = 0)
+      continue;
     }
     rhs[si] = given ? 0.0 : -(P.rho / dt) * div + density[si];
     if (!surface_[si] && !near_surface[si])
@@ -322,6 +339,23 @@ FlowStepInfo FlowSolver<D>::step() {
     throw Error("flow: pressure solve did not converge at step " + std::to_string(steps_) +
                 ": relative residual " + std::to_string(rep.relative_residual));
   info.ppe_iterations = rep.iterations;
+  if (consistent) {
+    // The second solve: the unit source in the PDE rows, 0 at the pin (flow/consistent_source.hpp).
+    std::vector<double> one(un, 0.0), sol_one(un, 0.0);
+    for (std::size_t i = 0; i < un; ++i) one[i] = fixed[i] ? 0.0 : 1.0;
+    const auto rep_one = ppe_solver_->solve(one, sol_one);
+    if (!rep_one.converged)
+      throw Error("flow: the consistent source's unit solve did not converge at step " + std::to_string(steps_) +
+                  ": relative residual " + std::to_string(rep_one.relative_residual));
+    info.ppe_iterations += rep_one.iterations;
+    const double r_f = anchor_residual(nbr, lap, n, images, b, anchor, anchor_rhs, sol);
+    const double r_one = anchor_residual(nbr, lap, n, images, std::vector<double>(mirrors.size(), 0.0), anchor, 1.0, sol_one);
+    if (!(std::abs(r_one) > 0.0))
+      throw Error("flow: consistent_source: the unit source leaves no residual at the pinned particle " +
+                  std::to_string(anchor) + " (its row has no neighbours?)");
+    info.source_shift = r_f / r_one;
+    for (std::size_t i = 0; i < un; ++i) sol[i] -= info.source_shift * sol_one[i];
+  }
   const std::vector<double> phi = sol;
   if (P.incremental)
     for (std::size_t i = 0; i < un; ++i) p_[i] = theta(i) * p_[i] + phi[i];

@@ -59,6 +59,11 @@ struct FlowParams {
                                  // tank, its pressure fixed at one reference particle), so the
                                  // density term's mean is removed; false: an outflow (verify
                                  // cylinder) lets the volume change and the mean is kept
+  bool consistent_source = false;  // without a free surface and with one pinned particle (the
+                                 // outlet, else particle 0): the PPE's source shifted by the
+                                 // constant that makes the all-Neumann system consistent, so no
+                                 // point sink at the pinned particle (flow/consistent_source.hpp;
+                                 // a second solve a step). Off: the remainder leaves through it
   bool ppe_guard = true;         // replace PPE rows without a positive diagonal (corners) by the
                                  // MPS row; false: throw naming the particle
   double ppe_guard_ratio = 0.0;  // also rows whose diagonal is below this of the sum of |c_ij|
@@ -146,6 +151,7 @@ struct FlowStepInfo {
   double ppe_seconds = 0.0;
   double seconds = 0.0;          // the whole step
   long long kept_rows = 0;       // rows whose theta is below 1 (FlowParams::pressure_keep_rows)
+  double source_shift = 0.0;     // FlowParams::consistent_source: the constant c taken off the source
 };
 
 template <int D>

@@ -85,6 +85,8 @@ long TankCheckpoints::begin(TankState& st, const DriveLoop& loop, std::ofstream&
   const long iterations[2] = {c.get<long>("pressure_iterations"), c.get<long>("viscous_iterations")};
   history_rev_ = c.get_vector<double>("history_revolutions");
   history_torque_ = c.get_vector<double>("history_torque");
+  TorqueRecords records{c.get_vector<double>("records_revolutions"), c.get_vector<double>("records_wall"),
+                        c.get_vector<double>("records_control_1"), c.get_vector<double>("records_control_2")};
   wall_before_ = c.get<double>("wall_seconds");
   const auto mark = c.get<FileMark>("torque_csv");
   c.finish();
@@ -96,6 +98,12 @@ long TankCheckpoints::begin(TankState& st, const DriveLoop& loop, std::ofstream&
       history_torque_.size() != history_rev_.size() || result.steps != n)
     c.fail("step " + std::to_string(n) + " with " + std::to_string(history_rev_.size()) +
            " torque records: not one record per step");
+  const auto steps = static_cast<std::size_t>(n);
+  if (records.revolutions.size() != steps || records.wall.size() != steps ||
+      (records.control_1.size() != 0 && records.control_1.size() != steps) ||
+      records.control_2.size() != records.control_1.size())
+    c.fail("step " + std::to_string(n) + " with " + std::to_string(records.wall.size()) + " wall and " +
+           std::to_string(records.control_1.size()) + " control records: not one record per step");
   if (result.steady)
     throw Error("resume: the run in " + out_ + " is complete (the torque was steady after " +
                 std::to_string(n) + " steps); nothing to resume");
@@ -110,6 +118,7 @@ long TankCheckpoints::begin(TankState& st, const DriveLoop& loop, std::ofstream&
   for (std::size_t k = 0; k < history_rev_.size(); ++k)
     loop.steady.add(history_rev_[k], history_torque_[k]);
   loop.result = result;
+  loop.records = std::move(records);
   loop.pressure_seconds = sums[0];
   loop.viscous_seconds = sums[1];
   loop.step_seconds = sums[2];
@@ -148,6 +157,10 @@ void TankCheckpoints::write(long n, const TankState& st, const DriveLoop& loop,
   c.put("viscous_iterations", loop.viscous_iterations);
   c.put("history_revolutions", history_rev_);
   c.put("history_torque", history_torque_);
+  c.put("records_revolutions", loop.records.revolutions);
+  c.put("records_wall", loop.records.wall);
+  c.put("records_control_1", loop.records.control_1);
+  c.put("records_control_2", loop.records.control_2);
   c.put("wall_seconds", wall_seconds);
   c.put("torque_csv", mark_file(csv_path_));
   c.write(checkpoint_path(out_));

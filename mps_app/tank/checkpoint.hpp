@@ -7,8 +7,8 @@
 //
 // What the checkpoint holds: the scene as the command line made it (SceneRecipe: the scene
 // file's text and the overrides), the step, the flow solver's state (flow/checkpoint.cpp), the
-// liquid in TankState, the torque-steadiness detector's history (fed again on resume), the
-// loop's totals and torque.csv's mark. The impeller's position is not stored but replayed
+// liquid in TankState, the torque-steadiness detector's history (fed again on resume), every
+// step's torques by route (TorqueRecords, for the summary's means), the loop's totals and torque.csv's mark. The impeller's position is not stored but replayed
 // (Walls::advance once per step, as the run did: bitwise the same, and checked against the
 // stored angle); the mirrors, neighbours and solver hierarchies are rebuilt by every step.
 #include <fstream>
@@ -47,6 +47,7 @@ struct DriveLoop {
   double& step_seconds;
   long& pressure_iterations;
   long& viscous_iterations;
+  TorqueRecords& records;
 };
 
 class TankCheckpoints {

@@ -5,12 +5,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "pamg/error.hpp"
 #include "pamg/particles/output.hpp"
+#include "tank/balance.hpp"
 #include "tank/checkpoint.hpp"
 
 namespace pamg::mps::tank {
@@ -20,16 +22,28 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 }  // namespace
 
+double TorqueRecords::last_revolution_mean(const std::vector<double>& v) const {
+  if (v.empty() || v.size() != revolutions.size()) return std::numeric_limits<double>::quiet_NaN();
+  const double from = revolutions.back() - 1.0 + 1e-9;
+  double sum = 0.0;
+  long count = 0;
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (revolutions[k] > from) sum += v[k], ++count;
+  return sum / static_cast<double>(count);  // count >= 1: the last record is in
+}
+
 DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const RunOptions& o) {
   if (!step) throw Error("tank: drive needs a flow step");
   std::filesystem::create_directories(o.out);
   std::ofstream csv;
   SteadyTorque steady(s.steady_tolerance);
   DriveResult r;
+  TorqueRecords records;
   double pressure_seconds = 0.0, viscous_seconds = 0.0, step_seconds = 0.0;
   long pressure_iterations = 0, viscous_iterations = 0;
   // Checkpoints (tank/checkpoint.hpp): a resumed run restores these and appends to torque.csv.
-  const DriveLoop loop{steady, r, pressure_seconds, viscous_seconds, step_seconds, pressure_iterations, viscous_iterations};
+  const DriveLoop loop{steady, r, pressure_seconds, viscous_seconds, step_seconds, pressure_iterations, viscous_iterations,
+                       records};
   const long first = o.checkpoints ? o.checkpoints->begin(st, loop, csv) : 1;
   if (!csv.is_open()) {
     csv.open(o.out + "/torque.csv");
@@ -59,8 +73,21 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
     csv << t << ',' << rev << ',' << tq.drive << ',' << tq.drive_pressure << ',' << tq.drive_viscous << ','
         << tq.power_number << '\n';
     csv.flush();  // an interrupted run keeps what it computed
+    records.revolutions.push_back(rev);
+    records.wall.push_back(tq.drive);
+    // The stop rule's torque: the cylinders' mean when the run reads them (the wall fits on the
+    // thin plates are off by 2-3x, docs/tank.md session 13), else the impeller's wall fits.
+    double watched = tq.drive;
+    if (o.control) {
+      const ControlReading c = o.control(n, st);
+      if (!std::isfinite(c.control[0]) || !std::isfinite(c.control[1]))
+        throw Error("tank: the control cylinders' torque is not finite at step " + std::to_string(n));
+      records.control_1.push_back(c.control[0]);
+      records.control_2.push_back(c.control[1]);
+      watched = 0.5 * (c.control[0] + c.control[1]);
+    }
     if (o.after_step) o.after_step(n, st);
-    steady.add(rev, tq.drive);
+    steady.add(rev, watched);
     if (s.vtu_per_revolution > 0 && n % std::max(1, st.steps_per_revolution / s.vtu_per_revolution) == 0) {
       pp::ParticleSet<3> frame;
       for (std::size_t i = 0; i < st.position.size(); ++i)
@@ -77,7 +104,7 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
       std::fprintf(stderr, "tank: revolution %.2f  torque %.5g N m (pressure %.3g, viscous %.3g)  Np %.4g  "
                    "change/rev %.3g  step %.3g s\n", rev, tq.drive, tq.drive_pressure, tq.drive_viscous,
                    tq.power_number, steady.change(), t_step);
-    const bool stop = o.checkpoints && o.checkpoints->after_step(n, rev, tq.drive, st, loop);
+    const bool stop = o.checkpoints && o.checkpoints->after_step(n, rev, watched, st, loop);
     if (steady.steady()) {
       r.steady = true;
       break;
@@ -88,19 +115,25 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
   if (o.checkpoints) o.checkpoints->end(st, loop);
   const double steps = static_cast<double>(std::max(1L, r.steps));
   const double share_base = step_seconds > 0.0 ? step_seconds : 1.0;
+  // Np per N m of drive torque; the routes' torques are means over the last revolution.
+  const double np_of = power_number(power(s.speed, 1.0), s.density, s.speed, s.swept_diameter());
+  const bool control = !records.control_1.empty();
+  const double wall = records.last_revolution_mean(records.wall);
+  const double c1 = records.last_revolution_mean(records.control_1), c2 = records.last_revolution_mean(records.control_2);
+  const double torque = control ? 0.5 * (c1 + c2) : r.torque, np = control ? torque * np_of : r.power_number;
   nlohmann::ordered_json j = {
       {"particles", st.position.size()},
       {"polygons", st.geometry.walls.size()},
       {"reynolds", s.reynolds},
-      {"power_number", r.power_number},
-      {"np_re", r.power_number * s.reynolds},
+      {"power_number", np},
+      {"np_re", np * s.reynolds},
       {"revolutions", r.revolutions},
       {"seconds", r.seconds},
       {"seconds_per_step", step_seconds / steps},
       {"steady", r.steady},
       {"steady_tolerance", s.steady_tolerance},
       {"steps", r.steps},
-      {"torque", r.torque},
+      {"torque", torque},
       {"pressure_iterations", static_cast<double>(pressure_iterations) / steps},
       {"pressure_share", pressure_seconds / share_base},
       {"viscous_iterations", static_cast<double>(viscous_iterations) / steps},
@@ -110,8 +143,28 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
       {"threads", omp_get_max_threads()},
       {"cycle_coefficients", s.cycle_coefficients},
       {"incremental_pressure", s.incremental_pressure},
-      {"pressure_keep", s.pressure_keep}};
+      {"pressure_keep", s.pressure_keep},
+      {"pressure_anchor", s.pressure_anchor},
+      {"np_re_route", control ? "control cylinders (mean of np_re_control: stress route + convective flux, each the "
+                                "mean over the last revolution)"
+                              : "impeller wall fits (the last step)"},
+      {"steady_route", control ? "control cylinders (the mean of both, stress route + convective flux)"
+                               : "impeller wall fits"},
+      {"np_re_wall", wall * np_of * s.reynolds},
+      {"np_re_wall_last", r.power_number * s.reynolds},
+      {"torque_wall", wall}};
+  if (control) {
+    // At the last step only (the wall fits over the tank cost half a flow step at 8.5e3).
+    const double tank = tank_torque(s, st).total;
+    j["np_re_control"] = {c1 * np_of * s.reynolds, c2 * np_of * s.reynolds};
+    j["np_re_tank"] = tank * np_of * s.reynolds;
+    j["torque_tank"] = tank;
+  }
   if (o.checkpoints) o.checkpoints->annotate(j, r);
+  if (o.progress && r.steps > 0)
+    std::fprintf(stderr, "tank: Np Re %.4g (%s); the impeller's wall fits %.4g over the last revolution\n",
+                 np * s.reynolds, control ? "through the control cylinders" : "the impeller's wall fits, last step",
+                 wall * np_of * s.reynolds);
   std::ofstream(o.out + "/summary.json") << j.dump(2) << "\n";
   // The last field, for the pictures (scripts/plot_tank.py) and restarts.
   pp::ParticleSet<3> last;

@@ -7,6 +7,7 @@
 // holds the liquid still.
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "tank/run.hpp"
 
@@ -33,11 +34,29 @@ struct DriveResult {
   double seconds = 0.0;
 };
 
+// Every step's torques by each route (a resumed run gets them back from its checkpoint), for
+// summary.json's means over the last revolution. control_1/2 stay empty without
+// RunOptions::control.
+struct TorqueRecords {
+  std::vector<double> revolutions, wall, control_1, control_2;
+  // The mean of `v` over the records of the last revolution (rev > last rev - 1; all of them in
+  // a run shorter than that); NaN when v is empty.
+  double last_revolution_mean(const std::vector<double>& v) const;
+};
+
 // Columns of torque.csv: t, revolutions, torque, pressure, viscous, Np (drive torque and its
 // parts in N m). summary.json: particles, polygons, reynolds, power_number, np_re,
 // revolutions, seconds, seconds_per_step, steady, steps, torque, pressure_iterations,
 // pressure_share, viscous_iterations, viscous_share (mean iterations per step, share of the
-// step's time), spacing, dt, threads, cycle_coefficients, incremental_pressure, pressure_keep.
+// step's time), spacing, dt, threads, cycle_coefficients, incremental_pressure, pressure_keep,
+// pressure_anchor (session 14: solver.pressure_anchor),
+// and the routes (session 14, the frozen run's keys): np_re_route, np_re_wall (the impeller's
+// wall fits), np_re_wall_last, torque_wall, steady_route; with RunOptions::control also
+// np_re_control (both cylinders), np_re_tank and torque_tank (the tank's wall fits at the last
+// step only: at every step they cost half a step at 8.5e3). With it power_number, np_re and
+// torque are the cylinders' (the mean of both, each the mean over the last revolution, as the
+// frozen run's) and the stop rule watches the cylinders' mean; without it the impeller's wall
+// fits at the last step (np_re_wall_last) and the stop rule watches those (as before).
 // liquid_final.csv: the last field (particles' CSV). RunOptions::after_step is
 // called after each step's torque (run.cpp: moving.csv).
 DriveResult drive(const Scene& s, TankState& state, const FlowStep& step, const RunOptions& o);

@@ -47,13 +47,7 @@ pp::ParticleSet<3> particle_set(const TankState& st) {
 // z = 0.7 H (above the impeller), far from every wall.
 std::vector<std::uint8_t> bulk_pressure_reference(const Scene& s, const std::vector<pp::Vec<3>>& x) {
   const double a = std::numbers::pi / std::max(1, s.baffles), r = 0.3 * s.T();
-  const pp::Vec<3> target(r * std::cos(a), r * std::sin(a), 0.7 * s.H());
-  std::vector<std::uint8_t> reference(x.size(), 0);
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < x.size(); ++i)
-    if ((x[i] - target).squaredNorm() < (x[best] - target).squaredNorm()) best = i;
-  if (!x.empty()) reference[best] = 1;
-  return reference;
+  return nearest_particle(x, pp::Vec<3>(r * std::cos(a), r * std::sin(a), 0.7 * s.H()));
 }
 }  // namespace
 

@@ -127,6 +127,7 @@ flow::FlowParams<3> flow_params(const Scene& s, const TankState& st) {
   fp.tolerance = s.tolerance;
   fp.fixed_cycle_coefficients = s.cycle_coefficients == "fixed";
   fp.incremental = s.incremental_pressure;
+  fp.consistent_source = s.pressure_anchor == "consistent";
   fp.pressure_keep = s.pressure_keep;  // 1 unless the moving run asks for theta (the quasi-static run sets its own)
   if (s.top == Top::slip)
     throw Error("tank: geometry.top = 'slip' needs a slip condition on one polygon; the flow solver applies one "
@@ -144,6 +145,15 @@ std::vector<std::uint8_t> pressure_reference(const std::vector<pp::Vec<3>>& x) {
   }
   if (!x.empty()) reference[top] = 1;
   return reference;
+}
+
+std::vector<std::uint8_t> nearest_particle(const std::vector<pp::Vec<3>>& x, const pp::Vec<3>& point) {
+  std::vector<std::uint8_t> flag(x.size(), 0);
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < x.size(); ++i)
+    if ((x[i] - point).squaredNorm() < (x[best] - point).squaredNorm()) best = i;
+  if (!x.empty()) flag[best] = 1;
+  return flag;
 }
 
 void run(const Scene& s, const RunOptions& o) {
@@ -165,7 +175,12 @@ void run(const Scene& s, const RunOptions& o) {
     require_memory(memory.bytes, "the tank with " + std::to_string(st.position.size()) + " particles (" + memory.detail + ")");
   }
   flow::FlowSolver<3> solver(g.walls, fp, st.position, st.velocity);
-  solver.set_pressure_outlet(pressure_reference(st.position));
+  const auto reference = pressure_reference(st.position);
+  solver.set_pressure_outlet(reference);
+  // solver.pressure_anchor = "fixed_point": the pin goes, before every step, to the particle
+  // nearest where the first one started (the lid corner), not with the flow.
+  const pp::Vec<3> anchor_point = st.position[static_cast<std::size_t>(
+      std::find(reference.begin(), reference.end(), std::uint8_t{1}) - reference.begin())];
   if (o.progress)
     std::fprintf(stderr, "tank: %zu liquid particles (l0 %.4g m), %d polygons, Re %.3g, nu %.4g m^2/s, "
                  "dt %.4g s (%d steps per revolution), at most %.3g revolutions, %s\n",
@@ -195,14 +210,19 @@ void run(const Scene& s, const RunOptions& o) {
   std::ofstream moving;
   moving.precision(10);
   RunOptions ro = o;
-  ro.after_step = [&](long n, const TankState& state) {
+  // The routes through the liquid (RunOptions::control): the stop rule and summary.json's np_re
+  // read the cylinders; moving.csv gets the step's row of every term.
+  ro.control = [&](long n, const TankState& state) {
     if (!moving.is_open()) open_step_csv(moving, o.out + "/moving.csv", kMovingHeader, n);
     const auto c = moving_control(s, state);
+    ControlReading reading;
+    reading.control = {c[0].stress.drive + c[0].convective, c[1].stress.drive + c[1].convective};
     moving << n << ',' << n * state.dt * s.speed << ',' << last_info.ppe_iterations << ','
            << last_info.viscous_iterations << ',' << dp_max << ',' << p_max << ',' << c[0].stress.drive << ','
            << c[1].stress.drive << ',' << c[0].convective << ',' << c[1].convective << ',' << c[0].angular_momentum
            << ',' << c[1].angular_momentum << '\n';
     moving.flush();
+    return reading;
   };
   const FlowStep step = [&](TankState& state, double dt) {
     if (step_no < 0) {
@@ -228,6 +248,7 @@ void run(const Scene& s, const RunOptions& o) {
     const long in_band = band.count(x), in_wide = wide.count(x);
     x_last = x;
     angle_last = state.geometry.impeller_angle;
+    if (s.pressure_anchor == "fixed_point") solver.set_pressure_outlet(nearest_particle(x, anchor_point));
     const std::vector<double> p_before = solver.pressures();
     const auto info = solver.step();
     degenerate += info.guarded;
@@ -249,7 +270,7 @@ void run(const Scene& s, const RunOptions& o) {
   };
   const auto r = drive(s, st, step, ro);
   if (o.progress)
-    std::fprintf(stderr, "tank: %s after %.3g revolutions (%ld steps, %.1f s): Np %.4g, Np Re %.4g (Kp ~ 70); "
+    std::fprintf(stderr, "tank: %s after %.3g revolutions (%ld steps, %.1f s): the impeller's wall fits at the last step Np %.4g, Np Re %.4g; "
                  "%ld particle moves back into the liquid, %ld particle-steps with a guarded PPE row\n",
                  r.steady ? "steady" : "NOT steady", r.revolutions, r.steps, r.seconds, r.power_number,
                  r.power_number * s.reynolds, repaired, degenerate);

@@ -5,6 +5,7 @@
 // The flow is issue 9's incompressible LSMPS step (mps_app/flow/FlowSolver: implicit viscosity
 // and pressure projection through pamg::Backend, no-slip mirror walls with the impeller's
 // velocity); this file sets it up for the tank and drives it (tank/driver.hpp).
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -44,6 +45,9 @@ flow::FlowParams<3> flow_params(const Scene& s, const TankState& state);
 // A closed tank fixes the pressure's constant at one particle: the highest, nearest the wall
 // (the flow solver's pressure outlet, one particle set).
 std::vector<std::uint8_t> pressure_reference(const std::vector<pp::Vec<3>>& x);
+// The flag of the particle nearest `point` (solver.pressure_anchor = "fixed_point"; the first of
+// equals).
+std::vector<std::uint8_t> nearest_particle(const std::vector<pp::Vec<3>>& x, const pp::Vec<3>& point);
 
 // The torque on the impeller (every polygon of its body: disk, hub, shaft, blades) from the
 // state's field: the liquid's torque on it about +z, and the drive torque = minus that (what
@@ -62,6 +66,12 @@ TorqueOptions torque_options(const Scene& s, const TankState& state);
 
 class TankCheckpoints;  // tank/checkpoint.hpp
 
+// The drive torque through the liquid after one step of the moving run (N m): through each
+// control cylinder, the stress route plus the convective flux (tank/moving_control.hpp).
+struct ControlReading {
+  std::array<double, 2> control{};
+};
+
 struct RunOptions {
   std::string out = "tank_out";
   bool progress = true;
@@ -78,6 +88,11 @@ struct RunOptions {
   // Called by drive() after step n's torque, with the state at t + dt (the impeller turned):
   // the moving run writes moving.csv from it (tank/moving_control.hpp). None when empty.
   std::function<void(long n, const TankState& state)> after_step{};
+  // The moving run's routes through the liquid (session 14), called by drive() after step n's
+  // torque (before after_step) with the same state. When set, the stop rule and summary.json's
+  // np_re / power_number / torque take the cylinders' mean (tank/driver.hpp); empty: the
+  // impeller's wall fits, as before (the driver's tests with a still liquid).
+  std::function<ControlReading(long n, const TankState& state)> control{};
 };
 
 // Writes tank.obj and tank_walls.vtu under out, runs the flow until the torque is steady or the

@@ -118,6 +118,11 @@ void Scene::validate() const {
     throw Error("tank: solver.pressure_keep = " + std::to_string(pressure_keep) +
                 " keeps a fraction of the last pressure, which only the incremental step has: it needs "
                 "solver.incremental_pressure = true");
+  if (pressure_anchor != "particle" && pressure_anchor != "fixed_point" && pressure_anchor != "consistent")
+    throw Error("tank: solver.pressure_anchor = '" + pressure_anchor + "' is not one of particle, fixed_point, consistent");
+  if (pressure_anchor != "particle" && mode == "quasi_static")
+    throw Error("tank: solver.pressure_anchor = '" + pressure_anchor + "' is the moving run's; the quasi-static run "
+                "pins its pressure at the particle nearest a point in the bulk");
   if (pressure_keep < 1 && mode == "quasi_static")
     throw Error("tank: solver.pressure_keep = " + std::to_string(pressure_keep) +
                 " is the moving run's; the quasi-static run takes quasi_static.pressure_keep");
@@ -206,6 +211,7 @@ Scene from_toml(TomlScene& t) {
   t.read("solver", "cycle_coefficients", s.cycle_coefficients);
   t.read("solver", "incremental_pressure", s.incremental_pressure);
   t.read("solver", "pressure_keep", s.pressure_keep);
+  t.read("solver", "pressure_anchor", s.pressure_anchor);
   t.read("solver", "mode", s.mode);
   t.read("quasi_static", "angles", s.qs_angles);
   t.read("quasi_static", "first_angle", s.qs_first_angle);

@@ -69,6 +69,13 @@ struct Scene {
   // docs/tank.md, session 12). 1 (the default): the step as before. < 1 needs
   // incremental_pressure = true; the quasi-static run takes quasi_static.pressure_keep instead.
   double pressure_keep = 1.0;
+  // Session 14 (solver.pressure_anchor): how the moving run fixes the closed tank's pressure
+  // constant. "particle" (the default): at one particle, the highest nearest the wall at the
+  // start, which the flow carries (tank/run.hpp pressure_reference); "fixed_point": at the
+  // particle nearest that particle's start, re-chosen before every step; "consistent": at the
+  // carried particle, with the PPE's source made consistent so that nothing leaves through it
+  // (flow/projection.hpp FlowParams::consistent_source; docs/tank.md, session 14).
+  std::string pressure_anchor = "particle";
   // What the run computes (solver.mode): "moving" turns the impeller through the liquid in time
   // (tank/run.hpp); "quasi_static" freezes it at a few angles over one symmetry period and
   // marches the incremental projection in pseudo-time to the steady Stokes flow there

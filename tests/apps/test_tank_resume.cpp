@@ -228,6 +228,9 @@ TEST(TankResume, SteadinessDetectorContinuesAcrossAResume) {
   EXPECT_EQ(rest.result.torque, ref.result.torque);
   EXPECT_EQ(rest.csv, ref.csv);
   EXPECT_EQ(summary(stopped)["resumed_from_step"], at);
+  // Every step's wall torque came back from the checkpoint (TorqueRecords): the summary's
+  // last-revolution mean is the uninterrupted run's.
+  EXPECT_EQ(summary(stopped)["np_re_wall"], summary(whole)["np_re_wall"]);
   // And a run that ended steady is not resumed.
   EXPECT_NE(error_of([&] { still_run(stopped, -1, true); }).find("nothing to resume"), std::string::npos);
 }

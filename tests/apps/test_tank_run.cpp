@@ -156,3 +156,93 @@ TEST(TankRun, MovingPressureKeepReachesTheStepAndMovingCsvHasAStepARow) {
   EXPECT_TRUE(std::isfinite(torque[0]) && std::isfinite(torque[1]));
   EXPECT_NE(torque[0], torque[1]);
 }
+
+// Session 14: with a control route (RunOptions::control) the stop rule watches it and the
+// summary's np_re / power_number / torque are its last-revolution mean; the wall fits' values
+// go to np_re_wall (their mean) and np_re_wall_last (the last step, the old np_re). A still
+// liquid's wall torque repeats each revolution (steady after ~1.25 revolutions, the test
+// above); the control torque here grows every step, so a rule that watched it runs to the
+// scene's 3 revolutions.
+TEST(TankRun, DriverWithAControlRouteStopsOnItAndReportsIt) {
+  tank::Scene s;
+  s.particles = 3000;
+  s.revolutions = 3.0;
+  s.steady_tolerance = 0.05;
+  s.courant = 2.0;
+  tank::TankState st;
+  tank::prepare(s, st);
+  const tank::FlowStep still = [](tank::TankState&, double) { return tank::StepReport{3, 0.0, 6, 0.0}; };
+  std::vector<double> rev;
+  tank::RunOptions o{test_temp_dir("pamg_tank_control_test").string(), false};
+  std::filesystem::remove_all(o.out);
+  o.control = [&rev, &s](long n, const tank::TankState& state) {
+    rev.push_back(n * state.dt * s.speed);
+    return tank::ControlReading{{1.0 * n, 3.0 * n}};
+  };
+  const auto r = tank::drive(s, st, still, o);
+  EXPECT_FALSE(r.steady);
+  EXPECT_NEAR(r.revolutions, 3.0, 1e-9);
+  ASSERT_EQ(static_cast<long>(rev.size()), r.steps);
+  // The last revolution's mean of n (cylinder 1) and 3 n (cylinder 2).
+  double mean_n = 0.0;
+  long count = 0;
+  for (std::size_t k = 0; k < rev.size(); ++k)
+    if (rev[k] > rev.back() - 1.0 + 1e-9) mean_n += static_cast<double>(k + 1), ++count;
+  mean_n /= static_cast<double>(count);
+  const double np_of = tank::power_number(tank::power(s.speed, 1.0), s.density, s.speed, s.swept_diameter());
+  const auto j = nlohmann::json::parse(std::ifstream(std::filesystem::path(o.out) / "summary.json"));
+  EXPECT_NEAR(j["torque"].get<double>(), 2.0 * mean_n, 1e-9 * mean_n);
+  EXPECT_NEAR(j["np_re"].get<double>(), 2.0 * mean_n * np_of * s.reynolds, 1e-9 * mean_n * np_of);
+  EXPECT_DOUBLE_EQ(j["power_number"].get<double>() * s.reynolds, j["np_re"].get<double>());
+  ASSERT_EQ(j["np_re_control"].size(), 2u);
+  EXPECT_NEAR(j["np_re_control"][0].get<double>(), mean_n * np_of * s.reynolds, 1e-9 * mean_n * np_of);
+  EXPECT_NEAR(j["np_re_control"][1].get<double>(), 3.0 * mean_n * np_of * s.reynolds, 3e-9 * mean_n * np_of);
+  EXPECT_NE(j["np_re_route"].get<std::string>().find("control cylinders"), std::string::npos);
+  EXPECT_NE(j["steady_route"].get<std::string>().find("control cylinders"), std::string::npos);
+  EXPECT_DOUBLE_EQ(j["np_re_wall_last"].get<double>(), r.power_number * s.reynolds);
+  EXPECT_GT(j["np_re_wall"].get<double>(), 0.0);
+  EXPECT_TRUE(std::isfinite(j["np_re_tank"].get<double>()));
+  std::filesystem::remove_all(o.out);
+}
+
+// The moving run itself (two steps at 2000 particles): np_re is the mean of the cylinders'
+// np_re_control, each the mean of moving.csv's control_torque + convective over its rows (less
+// than a revolution: all of them), and np_re_wall the mean of torque.csv's Np.
+TEST(TankRun, MovingRunReportsNpReThroughTheControlCylinders) {
+  tank::Scene s;
+  s.particles = 2000;
+  s.revolutions = 0.07;
+  s.vtu_per_revolution = 0;
+  const auto dir = test_temp_dir("pamg_tank_moving_np_re_test");
+  std::filesystem::remove_all(dir);
+  tank::run(s, {dir.string(), false, false});
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  const long steps = j["steps"].get<long>();
+  ASSERT_GE(steps, 2);
+  // Column k of the CSV's rows, summed.
+  const auto column_sum = [&dir](const char* file, int k) {
+    std::ifstream csv(dir / file);
+    std::string line;
+    std::getline(csv, line);
+    double sum = 0.0;
+    while (std::getline(csv, line)) {
+      std::size_t at = 0;
+      for (int c = 0; c < k; ++c) at = line.find(',', at) + 1;
+      sum += std::stod(line.substr(at));
+    }
+    return sum;
+  };
+  const double np_of = tank::power_number(tank::power(s.speed, 1.0), s.density, s.speed, s.swept_diameter());
+  const double n = static_cast<double>(steps), re = s.reynolds;
+  const double c1 = (column_sum("moving.csv", 6) + column_sum("moving.csv", 8)) / n * np_of * re;
+  const double c2 = (column_sum("moving.csv", 7) + column_sum("moving.csv", 9)) / n * np_of * re;
+  EXPECT_NEAR(j["np_re_control"][0].get<double>(), c1, 1e-6 * std::abs(c1));
+  EXPECT_NEAR(j["np_re_control"][1].get<double>(), c2, 1e-6 * std::abs(c2));
+  EXPECT_NEAR(j["np_re"].get<double>(), 0.5 * (c1 + c2), 1e-6 * std::abs(c1 + c2));
+  EXPECT_NEAR(j["np_re_wall"].get<double>(), column_sum("torque.csv", 5) / n * re, 1e-6 * j["np_re_wall"].get<double>());
+  EXPECT_NE(j["np_re"].get<double>(), j["np_re_wall"].get<double>());
+  EXPECT_GT(j["np_re"].get<double>(), 0.0);
+  for (const char* key : {"np_re_route", "steady_route", "np_re_wall_last", "torque_wall", "np_re_tank", "torque_tank"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  std::filesystem::remove_all(dir);
+}
