@@ -54,6 +54,7 @@ TEST(TankScene, CommittedFileIsTheDefaults) {
   EXPECT_EQ(s.cycle_coefficients, d.cycle_coefficients);
   EXPECT_EQ(s.incremental_pressure, d.incremental_pressure);
   EXPECT_DOUBLE_EQ(s.pressure_keep, d.pressure_keep);
+  EXPECT_EQ(s.pressure_anchor, d.pressure_anchor);
   EXPECT_EQ(s.qs_angles, d.qs_angles);
   EXPECT_DOUBLE_EQ(s.qs_dt, d.qs_dt);
   EXPECT_EQ(s.qs_max_steps, d.qs_max_steps);
@@ -202,4 +203,16 @@ TEST(TankScene, MovingPressureKeepNeedsTheIncrementalStep) {
   EXPECT_NE(qs.find("quasi_static.pressure_keep"), std::string::npos) << qs;
   // 1 is accepted without the incremental step: it is the plain projection's default.
   EXPECT_EQ(refusal("[solver]\npressure_keep = 1.0\n"), "");
+}
+
+// Session 14: solver.pressure_anchor, "particle" by default; the three names are taken, another
+// is refused naming the key, and the quasi-static run (its own bulk reference) refuses the others.
+TEST(TankScene, PressureAnchorIsOneOfThreeAndTheMovingRuns) {
+  EXPECT_EQ(tank::Scene{}.pressure_anchor, "particle");
+  for (const char* a : {"particle", "fixed_point", "consistent"})
+    EXPECT_EQ(refusal(std::string("[solver]\npressure_anchor = \"") + a + "\"\n"), "") << a;
+  const std::string bad = refusal("[solver]\npressure_anchor = \"mean\"\n");
+  EXPECT_NE(bad.find("solver.pressure_anchor"), std::string::npos) << bad;
+  const std::string qs = refusal("[solver]\nmode = \"quasi_static\"\npressure_anchor = \"consistent\"\n");
+  EXPECT_NE(qs.find("moving run"), std::string::npos) << qs;
 }
