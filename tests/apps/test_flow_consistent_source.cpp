@@ -92,6 +92,7 @@ TEST(FlowConsistentSource, TwoPinnedParticlesAreRefused) {
   pf::FlowSolver<2> s(walls, fp, x, u);
   std::vector<std::uint8_t> outlet(x.size(), 0);
   outlet[0] = outlet[5] = 1;
+  s.set_pressure_outlet(outlet);
   try {
     s.step();
     FAIL() << "two pins were accepted";
