@@ -152,7 +152,8 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
                                : "impeller wall fits"},
       {"np_re_wall", wall * np_of * s.reynolds},
       {"np_re_wall_last", r.power_number * s.reynolds},
-      {"torque_wall", wall}};
+      {"torque_wall", wall},
+      {"torque_wall_last", r.torque}};
   if (control) {
     // At the last step only (the wall fits over the tank cost half a flow step at 8.5e3).
     const double tank = tank_torque(s, st).total;

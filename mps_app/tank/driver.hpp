@@ -51,7 +51,7 @@ struct TorqueRecords {
 // step's time), spacing, dt, threads, cycle_coefficients, incremental_pressure, pressure_keep,
 // pressure_anchor (session 14: solver.pressure_anchor),
 // and the routes (session 14, the frozen run's keys): np_re_route, np_re_wall (the impeller's
-// wall fits), np_re_wall_last, torque_wall, steady_route; with RunOptions::control also
+// wall fits), np_re_wall_last, torque_wall, torque_wall_last (what torque was before), steady_route; with RunOptions::control also
 // np_re_control (both cylinders), np_re_tank and torque_tank (the tank's wall fits at the last
 // step only: at every step they cost half a step at 8.5e3). With it power_number, np_re and
 // torque are the cylinders' (the mean of both, each the mean over the last revolution, as the

@@ -137,7 +137,9 @@ TEST(TankBlades, DumpedSystemsReadBackAndTheTorqueBalanceFindsTheRunsLastTorque)
   EXPECT_FALSE(std::filesystem::exists(dir / "systems" / "step_1_pressure.mtx"));
   const auto j = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
   const auto b = tank::torque_balance(s, dir.string());
-  EXPECT_NEAR(b.impeller_drive, j["torque"].get<double>(), 1e-6 * std::abs(j["torque"].get<double>()));
+  // The run's last wall-fit torque (summary.json's torque is the cylinders' since session 14).
+  const double last = j["torque_wall_last"].get<double>();
+  EXPECT_NEAR(b.impeller_drive, last, 1e-6 * std::abs(last));
   EXPECT_TRUE(std::isfinite(b.on_tank.total));
   EXPECT_GT(b.on_tank.area, 0.0);
   EXPECT_TRUE(std::filesystem::exists(dir / "torque_balance.json"));

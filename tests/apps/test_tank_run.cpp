@@ -242,7 +242,8 @@ TEST(TankRun, MovingRunReportsNpReThroughTheControlCylinders) {
   EXPECT_NEAR(j["np_re_wall"].get<double>(), column_sum("torque.csv", 5) / n * re, 1e-6 * j["np_re_wall"].get<double>());
   EXPECT_NE(j["np_re"].get<double>(), j["np_re_wall"].get<double>());
   EXPECT_GT(j["np_re"].get<double>(), 0.0);
-  for (const char* key : {"np_re_route", "steady_route", "np_re_wall_last", "torque_wall", "np_re_tank", "torque_tank"})
+  for (const char* key :
+       {"np_re_route", "steady_route", "np_re_wall_last", "torque_wall", "torque_wall_last", "np_re_tank", "torque_tank"})
     EXPECT_TRUE(j.contains(key)) << key;
   std::filesystem::remove_all(dir);
 }
