@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "flow/implicit_operator.hpp"
+#include "pamg/backend.hpp"
 #include "pamg/particles/neighbors.hpp"
 
 namespace pamg::mps::flow {
@@ -26,5 +27,17 @@ namespace pamg::mps::flow {
 double anchor_residual(const particles::NeighborList& nbr, std::span<const double> coef, index_t fluid,
                        std::span<const AffineImage> images, std::span<const double> b, index_t anchor, double f_anchor,
                        std::span<const double> x);
+
+// The pinned particle of a closed volume's PPE: the one fixed row, or particle 0 when none is
+// (the solver's fallback pin); throws pamg::Error for more than one (the shift needs one pin).
+index_t consistent_anchor(std::span<const std::uint8_t> fixed);
+
+// After the pinned system's solve (sol = phi_f, ppe set up with its matrix): the unit source's
+// solve with the same setup, then sol -= c phi_1; returns c and adds that solve's iterations.
+// Throws pamg::Error (naming the step) when it does not converge or leaves no residual.
+double make_source_consistent(Backend& ppe, const particles::NeighborList& nbr, std::span<const double> coef,
+                              index_t fluid, std::span<const AffineImage> images, std::span<const double> b,
+                              std::span<const std::uint8_t> fixed, index_t anchor, double f_anchor,
+                              std::span<double> sol, int& iterations, long long step);
 
 }  // namespace pamg::mps::flow

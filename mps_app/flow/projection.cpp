@@ -250,13 +250,7 @@ FlowStepInfo FlowSolver<D>::step() {
   if (P.incremental) std::fill(sol.begin(), sol.end(), 0.0);  // phi's guess
   // consistent_source: the pinned particle's own PDE right-hand side (its row is the pin's).
   const bool consistent = P.consistent_source && info.surface == 0;
-  index_t anchor = -1;
-  if (consistent) {
-    const auto pinned = std::count(fixed.begin(), fixed.end(), std::uint8_t{1});
-    if (pinned > 1)
-      throw Error("flow: consistent_source needs one pinned particle (a closed volume), got " + std::to_string(pinned));
-    anchor = pinned == 1 ? static_cast<index_t>(std::find(fixed.begin(), fixed.end(), std::uint8_t{1}) - fixed.begin()) : 0;
-  }
+  const index_t anchor = consistent ? consistent_anchor(fixed) : -1;
   double anchor_rhs = 0.0;
   for (index_t i = 0; i < n; ++i) {
     const auto si = static_cast<std::size_t>(i);
@@ -339,23 +333,9 @@ FlowStepInfo FlowSolver<D>::step() {
     throw Error("flow: pressure solve did not converge at step " + std::to_string(steps_) +
                 ": relative residual " + std::to_string(rep.relative_residual));
   info.ppe_iterations = rep.iterations;
-  if (consistent) {
-    // The second solve: the unit source in the PDE rows, 0 at the pin (flow/consistent_source.hpp).
-    std::vector<double> one(un, 0.0), sol_one(un, 0.0);
-    for (std::size_t i = 0; i < un; ++i) one[i] = fixed[i] ? 0.0 : 1.0;
-    const auto rep_one = ppe_solver_->solve(one, sol_one);
-    if (!rep_one.converged)
-      throw Error("flow: the consistent source's unit solve did not converge at step " + std::to_string(steps_) +
-                  ": relative residual " + std::to_string(rep_one.relative_residual));
-    info.ppe_iterations += rep_one.iterations;
-    const double r_f = anchor_residual(nbr, lap, n, images, b, anchor, anchor_rhs, sol);
-    const double r_one = anchor_residual(nbr, lap, n, images, std::vector<double>(mirrors.size(), 0.0), anchor, 1.0, sol_one);
-    if (!(std::abs(r_one) > 0.0))
-      throw Error("flow: consistent_source: the unit source leaves no residual at the pinned particle " +
-                  std::to_string(anchor) + " (its row has no neighbours?)");
-    info.source_shift = r_f / r_one;
-    for (std::size_t i = 0; i < un; ++i) sol[i] -= info.source_shift * sol_one[i];
-  }
+  if (consistent)  // the second solve and the shift (flow/consistent_source.hpp)
+    info.source_shift = make_source_consistent(*ppe_solver_, nbr, lap, n, images, b, fixed, anchor, anchor_rhs, sol,
+                                               info.ppe_iterations, steps_);
   const std::vector<double> phi = sol;
   if (P.incremental)
     for (std::size_t i = 0; i < un; ++i) p_[i] = theta(i) * p_[i] + phi[i];
