@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "flow/consistent_source.hpp"
 #include "flow/implicit_operator.hpp"
 #include "flow/ppe_rows.hpp"
 #include "pamg/error.hpp"
@@ -247,9 +248,13 @@ FlowStepInfo FlowSolver<D>::step() {
   }
   std::vector<double> rhs(un, 0.0), sol(p_);
   if (P.incremental) std::fill(sol.begin(), sol.end(), 0.0);  // phi's guess
+  // consistent_source: the pinned particle's own PDE right-hand side (its row is the pin's).
+  const bool consistent = P.consistent_source && info.surface == 0;
+  const index_t anchor = consistent ? consistent_anchor(fixed) : -1;
+  double anchor_rhs = 0.0;
   for (index_t i = 0; i < n; ++i) {
     const auto si = static_cast<std::size_t>(i);
-    if (surface_[si] || (!outlet_.empty() && outlet_[si])) {
+    if (i != anchor && (surface_[si] || (!outlet_.empty() && outlet_[si]))) {
       fixed[si] = 1;
       double depth_force = 0.0;
       if (surface_[si] && outward[si].norm() > 0.0) depth_force = std::max(0.0, -P.gravity.dot(outward[si].normalized()));
@@ -282,6 +287,12 @@ FlowStepInfo FlowSolver<D>::step() {
         wall_row = wall_row || j >= un;
       }
       if (!(P.stabilisation_interior && wall_row)) div -= P.pressure_stabilisation * l0 * l0 / (P.rho * P.nu) * lp;
+    }
+    if (i == anchor) {
+      anchor_rhs = given ? 0.0 : -(P.rho / dt) * div + density[si];
+      fixed[si] = 1;
+      rhs[si] = sol[si] = P.incremental ? -theta(si) * p_[si] : 0.0;  // as an outlet's (p = 0)
+      continue;
     }
     rhs[si] = given ? 0.0 : -(P.rho / dt) * div + density[si];
     if (!surface_[si] && !near_surface[si])
@@ -322,6 +333,9 @@ FlowStepInfo FlowSolver<D>::step() {
     throw Error("flow: pressure solve did not converge at step " + std::to_string(steps_) +
                 ": relative residual " + std::to_string(rep.relative_residual));
   info.ppe_iterations = rep.iterations;
+  if (consistent)  // the second solve and the shift (flow/consistent_source.hpp)
+    info.source_shift = make_source_consistent(*ppe_solver_, nbr, lap, n, images, b, fixed, anchor, anchor_rhs, sol,
+                                               info.ppe_iterations, steps_);
   const std::vector<double> phi = sol;
   if (P.incremental)
     for (std::size_t i = 0; i < un; ++i) p_[i] = theta(i) * p_[i] + phi[i];
