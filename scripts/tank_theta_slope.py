@@ -4,7 +4,7 @@
     tank_theta_slope.py OUT_PREFIX [RUN_DIR...]
 
 RUN_DIR: frozen-rotor runs (quasi_static.csv + summary.json) at 0 deg with theta < 1 and no
-epsilon stabilisation; without any, the sessions 10-13 theta runs listed in RUNS below. Runs are
+epsilon stabilisation; without any, the sessions 10-14 theta runs listed in RUNS below. Runs are
 grouped by size (their l0). Per size, over the converged runs (summary.json `steady`) and those
 stopped by max_steps within NEAR of the residual tolerance (marked in the text):
   - the least-squares line Np Re = a + b log10(1 - theta) (b: the change per decade of 1 - theta,
@@ -42,7 +42,8 @@ RUNS = [T + d for d in (
     "session13_theta0995_p30000",
     "session11_theta_p120000_090", "session13_theta097_p120000", "session12_anderson_theta099_p120000",
     "session13_theta0995_p120000",
-    "session11_theta_p200000_090", "session13_theta097_p200000", "session12_anderson_theta099_p200000")]
+    "session11_theta_p200000_090", "session13_theta097_p200000", "session12_anderson_theta099_p200000",
+    "session14_theta0995_p200000")]
 # A converged value's uncertainty: the stop rule (residual 1e-4, the cylinders' torque flat to 2e-3
 # over 10 steps) leaves them within ~0.1 of the fixed point (1.2e5, theta 0.99: < 0.02 over the last 10
 # steps). The two cylinders differ by up to 1, but with the same sign at every theta: not a scatter here.
