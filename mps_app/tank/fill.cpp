@@ -174,6 +174,13 @@ FillRule quasi_static_fill(const Scene& s) {
   return r;
 }
 
+FillRule moving_fill(const Scene& s) {
+  if (s.fill != "conforming") return FillRule{};
+  FillRule r = quasi_static_fill(s);
+  r.conforming = true;
+  return r;
+}
+
 std::vector<pp::Vec<3>> fill_tank(const TankGeometry& g, double l0, const FillRule& r) {
   if (!(l0 > 0.0)) throw Error("tank: fill_tank needs a positive spacing");
   if (!r.conforming) return fill_liquid(g, l0, r.clearance * l0, r.offset);

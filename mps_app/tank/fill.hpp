@@ -33,6 +33,10 @@ struct FillRule {
 // The quasi-static run's rule from the scene (quasi_static.lattice_offset, .fill, .fill_min_spacing).
 FillRule quasi_static_fill(const Scene& s);
 
+// The moving run's rule (particles.fill): the lattice one, or the quasi-static run's conforming
+// rule whatever quasi_static.fill says.
+FillRule moving_fill(const Scene& s);
+
 // The particles of `rule` at spacing l0 (the impeller at the geometry's current angle).
 std::vector<pp::Vec<3>> fill_tank(const TankGeometry& g, double l0, const FillRule& rule);
 

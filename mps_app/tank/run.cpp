@@ -163,7 +163,7 @@ void run(const Scene& s, const RunOptions& o) {
   }
   std::filesystem::create_directories(o.out);
   TankState st;
-  prepare(s, st);
+  prepare(s, st, 0.0, moving_fill(s));
   auto& g = st.geometry;
   write_obj(o.out + "/tank.obj", g.walls);
   pp::write_walls_vtu<3>(o.out + "/tank_walls.vtu", g.walls);

@@ -100,6 +100,8 @@ void Scene::validate() const {
   require(shifting_limit >= 0 && shifting_limit <= 1, "particles.shifting_limit", shifting_limit, "[0, 1]");
   require(density_relaxation >= 0 && density_relaxation <= 1, "particles.density_relaxation", density_relaxation,
           "[0, 1]");
+  if (fill != "lattice" && fill != "conforming")
+    throw Error("tank: particles.fill = '" + fill + "' is not one of lattice, conforming");
   require(revolutions > 0 && revolutions <= 1000, "run.revolutions", revolutions, "(0, 1000]");
   require(steady_tolerance > 0 && steady_tolerance < 1, "run.steady_tolerance", steady_tolerance, "(0, 1)");
   require(courant > 0 && courant <= 2, "run.courant", courant, "(0, 2]");
@@ -202,6 +204,7 @@ Scene from_toml(TomlScene& t) {
   t.read("particles", "shifting", s.shifting);
   t.read("particles", "shifting_limit", s.shifting_limit);
   t.read("particles", "density_relaxation", s.density_relaxation);
+  t.read("particles", "fill", s.fill);
   t.read("run", "revolutions", s.revolutions);
   t.read("run", "steady_tolerance", s.steady_tolerance);
   t.read("run", "courant", s.courant);

@@ -46,6 +46,10 @@ struct Scene {
   double shifting = 0.04;   // Xu et al. 2009 shifting coefficient beta (0: off)
   double shifting_limit = 0.1;  // largest shift of a particle in one step, in l0 (0: no limit)
   double density_relaxation = 0.01;  // gamma of the PPE's number-density term (flow/ppe_rows.hpp)
+  // The moving run's initial particles: "lattice" (fill_liquid, offset 0.5) or "conforming" (the
+  // quasi-static run's rule, quasi_static.lattice_offset and .fill_min_spacing): the lattice fill
+  // leaves the blades' faces almost bare below 3e4 (docs/tank.md, session 14, blade14).
+  std::string fill = "lattice";
   // [run]
   double revolutions = 5.0;        // at most; the run stops earlier when the torque is steady
   double steady_tolerance = 0.01;  // steady: the torque's mean over the last quarter revolution

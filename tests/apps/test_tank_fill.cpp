@@ -121,3 +121,45 @@ TEST(TankFill, RefusesABadSpacing) {
   r.conforming = true;
   EXPECT_THROW(tank::fill_tank(g, 0.0, r), pamg::Error);
 }
+
+namespace {
+// Particles within 1 l0 of a blade's faces (in front or behind, over the face's span and height;
+// the impeller at angle 0), as scripts/tank_blade_zone.py counts them.
+int on_blade_faces(const tank::Scene& s, const std::vector<Eigen::Vector3d>& x, double l0) {
+  const double D = s.D(), rd = 0.375 * D, L = s.blade_length * D, hb = s.blade_height * D;
+  const double half = 0.5 * s.blade_thickness * D, c = s.clearance * s.tank_diameter;
+  int n = 0;
+  for (const auto& p : x) {
+    const double phi = std::atan2(p[1], p[0]), sector = 2 * std::numbers::pi / s.blades;
+    const double a = phi - std::round(phi / sector) * sector, r = std::hypot(p[0], p[1]);
+    const double along = r * std::cos(a), w = std::abs(r * std::sin(a));
+    if (std::abs(p[2] - c) < 0.5 * hb && std::abs(along - rd) < 0.5 * L && w > half && w < half + l0) ++n;
+  }
+  return n;
+}
+}  // namespace
+
+// particles.fill (session 14, blade14): the moving run keeps the lattice (offset 0.5) unless the
+// scene asks for the conforming rule. At 8.5e3 the blades are 1.5 l0 tall with the disk across
+// their middle, and the lattice's one plane inside their height lies 0.05 l0 over the disk: it
+// leaves 4 particles on the 12 blade faces (a uniform liquid: ~33), the conforming rule 44.
+TEST(TankFill, MovingRunFillKeyChoosesTheConformingRule) {
+  tank::Scene s;
+  s.particles = 8500;
+  const tank::FillRule lattice = tank::moving_fill(s);
+  EXPECT_FALSE(lattice.conforming);
+  EXPECT_EQ(lattice.offset, 0.5);
+  s.fill = "conforming";
+  const tank::FillRule conforming = tank::moving_fill(s);
+  EXPECT_TRUE(conforming.conforming);
+  EXPECT_EQ(conforming.offset, s.qs_lattice_offset);
+  s.qs_fill = "lattice";  // the quasi-static key does not choose the moving run's rule
+  EXPECT_TRUE(tank::moving_fill(s).conforming);
+  tank::TankState a, b;
+  tank::prepare(s, a, 0.0, lattice);
+  tank::prepare(s, b, 0.0, conforming);
+  const int bare = on_blade_faces(s, a.position, a.spacing), filled = on_blade_faces(s, b.position, b.spacing);
+  std::printf("particles within 1 l0 of the blade faces: lattice %d, conforming %d\n", bare, filled);
+  EXPECT_LT(bare, 10);
+  EXPECT_GT(filled, 25);
+}

@@ -146,6 +146,10 @@ TEST(TankScene, QuasiStaticKeysAreReadAndRefusedWithTheirKey) {
   EXPECT_EQ(tank::Scene{}.qs_fill, "conforming");
   EXPECT_EQ(tank::parse_scene("[quasi_static]\nfill = \"lattice\"\n", "t.toml").qs_fill, "lattice");
   EXPECT_NE(refusal("[quasi_static]\nfill = \"hex\"\n").find("quasi_static.fill"), std::string::npos);
+  // The moving run's fill (session 14, blade14): the lattice unless asked.
+  EXPECT_EQ(tank::Scene{}.fill, "lattice");
+  EXPECT_EQ(tank::parse_scene("[particles]\nfill = \"conforming\"\n", "t.toml").fill, "conforming");
+  EXPECT_NE(refusal("[particles]\nfill = \"hex\"\n").find("particles.fill"), std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\nfill_min_spacing = 0.1\n").find("quasi_static.fill_min_spacing"), std::string::npos);
   EXPECT_NE(refusal("[quasi_static]\nfill_min_spacing = 1.0\n").find("quasi_static.fill_min_spacing"), std::string::npos);
   EXPECT_DOUBLE_EQ(tank::Scene{}.qs_pressure_keep, 1.0);
