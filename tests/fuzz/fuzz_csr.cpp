@@ -139,8 +139,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (double v : x)
       if (!std::isfinite(v)) fail("converged with a non-finite x", v, 0);
     if (std::isfinite(rr) && std::isfinite(bb) && bb > 0.0) {
-      const double true_rel = std::sqrt(rr / bb);
-      const double allowed = 10.0 * tol + 1e-12 + std::sqrt(roundoff / bb);
+      // Square roots first: with a subnormal ||b||^2 the quotient rr / bb overflows to inf while
+      // the ratio of the norms is finite (found: ||b|| 2.7e-156, ||r|| 15, tolerance 2.7e234).
+      const double norm_b = std::sqrt(bb);
+      const double true_rel = std::sqrt(rr) / norm_b;
+      const double allowed = 10.0 * tol + 1e-12 + std::sqrt(roundoff) / norm_b;
       if (!(true_rel <= allowed)) {
         // The whole case, to turn into a regression test.
         std::fprintf(stderr, "n %lld, max_iter %d, iterations %d, reported %.17g\nrow_ptr", (long long)n,
