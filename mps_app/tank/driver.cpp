@@ -5,9 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "pamg/error.hpp"
@@ -100,10 +100,14 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
     r.revolutions = rev;
     r.torque = tq.drive;
     r.power_number = tq.power_number;
-    if (o.progress && (n % std::max(1, st.steps_per_revolution / 10) == 0 || n == max_steps))
-      std::fprintf(stderr, "tank: revolution %.2f  torque %.5g N m (pressure %.3g, viscous %.3g)  Np %.4g  "
-                   "change/rev %.3g  step %.3g s\n", rev, tq.drive, tq.drive_pressure, tq.drive_viscous,
-                   tq.power_number, steady.change(), t_step);
+    // The wall fits' torque and parts, then (when the run reads them) the cylinders' torque that
+    // np_re and the stop rule's change/rev follow.
+    if (o.progress && (n % std::max(1, st.steps_per_revolution / 10) == 0 || n == max_steps)) {
+      std::fprintf(stderr, "tank: revolution %.2f  torque %.5g N m (pressure %.3g, viscous %.3g)  Np %.4g  ", rev,
+                   tq.drive, tq.drive_pressure, tq.drive_viscous, tq.power_number);
+      if (o.control) std::fprintf(stderr, "control %.5g N m  ", watched);
+      std::fprintf(stderr, "change/rev %.3g  step %.3g s\n", steady.change(), t_step);
+    }
     const bool stop = o.checkpoints && o.checkpoints->after_step(n, rev, watched, st, loop);
     if (steady.steady()) {
       r.steady = true;
