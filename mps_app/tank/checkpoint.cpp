@@ -83,8 +83,6 @@ long TankCheckpoints::begin(TankState& st, const DriveLoop& loop, std::ofstream&
   const double sums[3] = {c.get<double>("pressure_seconds"), c.get<double>("viscous_seconds"),
                           c.get<double>("step_seconds")};
   const long iterations[2] = {c.get<long>("pressure_iterations"), c.get<long>("viscous_iterations")};
-  history_rev_ = c.get_vector<double>("history_revolutions");
-  history_torque_ = c.get_vector<double>("history_torque");
   TorqueRecords records{c.get_vector<double>("records_revolutions"), c.get_vector<double>("records_wall"),
                         c.get_vector<double>("records_control_1"), c.get_vector<double>("records_control_2")};
   wall_before_ = c.get<double>("wall_seconds");
@@ -94,10 +92,7 @@ long TankCheckpoints::begin(TankState& st, const DriveLoop& loop, std::ofstream&
       pressure.size() != st.position.size())
     c.fail(std::to_string(position.size()) + " liquid particles, the scene builds " +
            std::to_string(st.position.size()));
-  if (n < 1 || history_rev_.size() != static_cast<std::size_t>(n) ||
-      history_torque_.size() != history_rev_.size() || result.steps != n)
-    c.fail("step " + std::to_string(n) + " with " + std::to_string(history_rev_.size()) +
-           " torque records: not one record per step");
+  if (n < 1 || result.steps != n) c.fail("step " + std::to_string(n) + " of a run of " + std::to_string(result.steps));
   const auto steps = static_cast<std::size_t>(n);
   if (records.revolutions.size() != steps || records.wall.size() != steps ||
       (records.control_1.size() != 0 && records.control_1.size() != steps) ||
@@ -115,8 +110,8 @@ long TankCheckpoints::begin(TankState& st, const DriveLoop& loop, std::ofstream&
   st.position = std::move(position);
   st.velocity = std::move(velocity);
   st.pressure = std::move(pressure);
-  for (std::size_t k = 0; k < history_rev_.size(); ++k)
-    loop.steady.add(history_rev_[k], history_torque_[k]);
+  for (std::size_t k = 0; k < records.revolutions.size(); ++k)
+    loop.steady.add(records.revolutions[k], records.watched(k));
   loop.result = result;
   loop.records = std::move(records);
   loop.pressure_seconds = sums[0];
@@ -155,8 +150,6 @@ void TankCheckpoints::write(long n, const TankState& st, const DriveLoop& loop,
   c.put("step_seconds", loop.step_seconds);
   c.put("pressure_iterations", loop.pressure_iterations);
   c.put("viscous_iterations", loop.viscous_iterations);
-  c.put("history_revolutions", history_rev_);
-  c.put("history_torque", history_torque_);
   c.put("records_revolutions", loop.records.revolutions);
   c.put("records_wall", loop.records.wall);
   c.put("records_control_1", loop.records.control_1);
@@ -166,10 +159,7 @@ void TankCheckpoints::write(long n, const TankState& st, const DriveLoop& loop,
   c.write(checkpoint_path(out_));
 }
 
-bool TankCheckpoints::after_step(long n, double revolutions, double torque, const TankState& st,
-                                 const DriveLoop& loop) {
-  history_rev_.push_back(revolutions);
-  history_torque_.push_back(torque);
+bool TankCheckpoints::after_step(long n, double revolutions, const TankState& st, const DriveLoop& loop) {
   const double wall = wall_before_ + 1e-9 * static_cast<double>(now_ns() - t0_ns_);
   if (signals_) {
     if (const int sig = StopSignals::requested(); sig != 0) {

@@ -68,10 +68,9 @@ class TankCheckpoints {
   // the checkpoint for appending; returns the first step to run (1 for a fresh run, when
   // torque.csv is left to drive()).
   long begin(TankState& st, const DriveLoop& loop, std::ofstream& csv);
-  // drive(), after step n (its torque was fed to the steadiness detector): a checkpoint when
-  // due; true when a stop signal came (then the checkpoint is written).
-  bool after_step(long n, double revolutions, double torque, const TankState& st,
-                  const DriveLoop& loop);
+  // drive(), after step n (its torques are in loop.records, the detector fed from them): a
+  // checkpoint when due; true when a stop signal came (then the checkpoint is written).
+  bool after_step(long n, double revolutions, const TankState& st, const DriveLoop& loop);
   // drive(), after the loop: the final checkpoint (unless the signal stop wrote it); adds the
   // earlier runs' seconds to the result.
   void end(const TankState& st, const DriveLoop& loop);
@@ -91,7 +90,6 @@ class TankCheckpoints {
   flow::FlowSolver<3>* solver_ = nullptr;
   long* repaired_ = nullptr;
   long* degenerate_ = nullptr;
-  std::vector<double> history_rev_, history_torque_;  // what the detector was fed
   std::optional<StopSignals> signals_;
   std::string csv_path_;
   long resumed_from_ = -1;

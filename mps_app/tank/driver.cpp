@@ -77,15 +77,14 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
     records.wall.push_back(tq.drive);
     // The stop rule's torque: the cylinders' mean when the run reads them (the wall fits on the
     // thin plates are off by 2-3x, docs/tank.md session 13), else the impeller's wall fits.
-    double watched = tq.drive;
     if (o.control) {
       const ControlReading c = o.control(n, st);
       if (!std::isfinite(c.control[0]) || !std::isfinite(c.control[1]))
         throw Error("tank: the control cylinders' torque is not finite at step " + std::to_string(n));
       records.control_1.push_back(c.control[0]);
       records.control_2.push_back(c.control[1]);
-      watched = 0.5 * (c.control[0] + c.control[1]);
     }
+    const double watched = records.watched(records.wall.size() - 1);
     if (o.after_step) o.after_step(n, st);
     steady.add(rev, watched);
     if (s.vtu_per_revolution > 0 && n % std::max(1, st.steps_per_revolution / s.vtu_per_revolution) == 0) {
@@ -108,7 +107,7 @@ DriveResult drive(const Scene& s, TankState& st, const FlowStep& step, const Run
       if (o.control) std::fprintf(stderr, "control %.5g N m  ", watched);
       std::fprintf(stderr, "change/rev %.3g  step %.3g s\n", steady.change(), t_step);
     }
-    const bool stop = o.checkpoints && o.checkpoints->after_step(n, rev, watched, st, loop);
+    const bool stop = o.checkpoints && o.checkpoints->after_step(n, rev, st, loop);
     if (steady.steady()) {
       r.steady = true;
       break;

@@ -42,6 +42,11 @@ struct TorqueRecords {
   // The mean of `v` over the records of the last revolution (rev > last rev - 1; all of them in
   // a run shorter than that); NaN when v is empty.
   double last_revolution_mean(const std::vector<double>& v) const;
+  // What the stop rule watches at record k: the cylinders' mean when the run reads them, else
+  // the impeller's wall fits (a checkpoint's resume feeds the detector from these).
+  double watched(std::size_t k) const {
+    return control_1.empty() ? wall[k] : 0.5 * (control_1[k] + control_2[k]);
+  }
 };
 
 // Columns of torque.csv: t, revolutions, torque, pressure, viscous, Np (drive torque and its
