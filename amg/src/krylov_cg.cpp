@@ -1,25 +1,32 @@
 // CG and its flexible variant FCG(1) (krylov_methods.hpp).
 #include "krylov_methods.hpp"
-#include "pamg/cycle_kernels.hpp"
 #include "pamg/vector_ops.hpp"
 #include "parallel.hpp"
+#include "row_dot.hpp"
 
 namespace pamg::detail {
 namespace {
 
 using Span = std::span<double>;
 
-// A fused vector loop, bitwise the sequence it replaces (the sums are taken chunk by chunk in
-// the chunks of dots(), vector_ops.hpp), in one pass instead of three.
-// FCG's new direction p = z + beta p and its image q = az + beta q; out = {(p, q), (p, r)},
-// the next iteration's inner products.
-void fcg_directions(double beta, std::span<const double> z, std::span<const double> az,
-                    std::span<const double> r, std::span<double> p, std::span<double> q,
-                    double* out) {
+// FCG's new direction p = z + beta p and its image q = A z + beta q, with A z made row by row
+// in the same pass (no stored A z: one vector fewer to fault in and one pass fewer over it);
+// out = {(p, q), (p, r)}, the next iteration's inner products. Bitwise the sequence it replaced
+// (spmv_dots' A z into a vector, then this loop reading it): each row's product is the same
+// row_sum, the sums are taken chunk by chunk in the chunks of dots() (vector_ops.hpp), each
+// in its own loop as before.
+void fcg_product_directions(const CsrView& a, double beta, std::span<const double> z,
+                            std::span<const double> r, std::span<double> p, std::span<double> q,
+                            double* out) {
+  const offset_t* rp = a.row_ptr.data();
+  const index_t* col = a.col.data();
+  const double* val = a.val.data();
+  const double* zp = z.data();
   detail::chunked_sums(p.size(), kDotChunk, 2, out, [&](std::size_t lo, std::size_t hi, double* part) {
     for (std::size_t i = lo; i < hi; ++i) {
-      p[i] = z[i] + beta * p[i];
-      q[i] = az[i] + beta * q[i];
+      const double az = detail::row_sum<false>(0.0, val, col, zp, rp[i], rp[i + 1]);
+      p[i] = zp[i] + beta * p[i];
+      q[i] = az + beta * q[i];
     }
     double pq = 0.0, pr = 0.0;
     for (std::size_t i = lo; i < hi; ++i) pq += p[i] * q[i];
@@ -69,7 +76,7 @@ void fcg(const CsrView& a, Preconditioner& m, std::span<const double> b, std::sp
          Monitor& mon, KrylovWorkspace& ws) {
   const std::size_t n = b.size();
   const Span r = ws.vector(kResidual, n), z = ws.vector(kMethod, n), p = ws.vector(kMethod + 1, n),
-             q = ws.vector(kMethod + 2, n), az = ws.vector(kMethod + 3, n);
+             q = ws.vector(kMethod + 2, n);
   if (mon.record(norm2(r))) return;
   m.apply(r, p);
   spmv(a, p, q);
@@ -84,9 +91,10 @@ void fcg(const CsrView& a, Preconditioner& m, std::span<const double> b, std::sp
     axpy2_norms(alpha, p, 0.0, p, x, dx);
     if (mon.record(std::sqrt(axpy_norm2(-alpha, q, r))) || mon.moved(dx)) return;
     m.apply(r, z);
-    double zq;  // az = A z and (z, q) in one pass
-    spmv_dots(a, {}, z, az, {{z, q}}, &zq);
-    fcg_directions(-zq / pq, z, az, r, p, q, d);
+    // (z, q) first (beta needs it before the directions change), then A z with the new
+    // directions in one pass.
+    const double zq = dot(z, q);
+    fcg_product_directions(a, -zq / pq, z, r, p, q, d);
   }
   mon.stop(StopReason::max_iterations);
 }

@@ -150,3 +150,73 @@ TEST(Krylov, NamesRoundTrip) {
   EXPECT_EQ(pamg::parse_precond("pa-amg"), pamg::PrecondKind::pa_amg);
   EXPECT_THROW(pamg::parse_precond("ilu"), pamg::Error);
 }
+
+namespace {
+// A fixed diagonal preconditioner that is not a multiple of 1/a_ii, so that z, p and r differ.
+class ScaledJacobi final : public pamg::Preconditioner {
+ public:
+  explicit ScaledJacobi(const pamg::CsrMatrix& a) : d_(a.rows) {
+    for (pamg::index_t i = 0; i < a.rows; ++i)
+      for (pamg::offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k)
+        if (a.col[k] == i) d_[i] = (1.0 + 0.3 * std::sin(0.7 * i)) / a.val[k];
+  }
+  void apply(std::span<const double> r, std::span<double> z) override {
+    for (std::size_t i = 0; i < r.size(); ++i) z[i] = d_[i] * r[i];
+  }
+
+ private:
+  std::vector<double> d_;
+};
+}  // namespace
+
+// FCG makes A z inside its update of the directions (krylov_cg.cpp), with no stored A z. Its
+// iterates must be bitwise those of the recurrence written out with the separate product,
+// the sequence the method had before (rows above kDotChunk: several chunks of the sums).
+TEST(Krylov, FcgIsBitwiseTheRecurrenceWithASeparateProduct) {
+  // Shifted (a_ii 4 -> 4.5) to converge within the iterations compared, not to the tolerance.
+  pamg::CsrMatrix a = pamg::gallery::poisson2d(110, 100);
+  for (pamg::index_t i = 0; i < a.rows; ++i)
+    for (pamg::offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k)
+      if (a.col[k] == i) a.val[k] += 0.5;
+  const std::size_t n = a.rows;
+  ASSERT_GT(n, 2 * pamg::kDotChunk);
+  ScaledJacobi m(a);
+  const int iterations = 12;
+  std::vector<double> b(n), x(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) b[i] = 1.0 + 0.5 * std::cos(0.013 * i);
+  pamg::KrylovParams params;
+  params.method = pamg::KrylovMethod::fcg;
+  params.max_iterations = iterations;
+  params.tolerance = 1e-14;
+  pamg::SolveReport rep;
+  pamg::krylov_solve(a.view(), m, b, x, params, rep);
+  ASSERT_EQ(rep.iterations, iterations) << rep.summary();
+  ASSERT_LT(rep.relative_residual, 0.5) << rep.summary();
+
+  // The reference: FCG(1) with A z in its own vector.
+  std::vector<double> xr(n, 0.0), r(b), z(n), p(n), q(n), az(n);
+  m.apply(r, p);
+  pamg::spmv(a.view(), p, q);
+  double pq = pamg::dot(p, q), pr = pamg::dot(p, r);
+  std::vector<double> history{pamg::norm2(r)};
+  for (int it = 0; it < iterations; ++it) {
+    const double alpha = pr / pq;
+    double dx[2];
+    pamg::axpy2_norms(alpha, p, 0.0, p, xr, dx);
+    history.push_back(std::sqrt(pamg::axpy_norm2(-alpha, q, r)));
+    m.apply(r, z);
+    const double beta = -pamg::dot(z, q) / pq;
+    pamg::spmv(a.view(), z, az);
+    for (std::size_t i = 0; i < n; ++i) {
+      p[i] = z[i] + beta * p[i];
+      q[i] = az[i] + beta * q[i];
+    }
+    pq = pamg::dot(p, q);
+    pr = pamg::dot(p, r);
+  }
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(x[i], xr[i]) << "row " << i;
+  ASSERT_EQ(rep.residual_history.size(), history.size());
+  const double nb = pamg::norm2(b);
+  for (std::size_t k = 0; k < history.size(); ++k)
+    EXPECT_EQ(rep.residual_history[k], history[k] / nb) << "iteration " << k;
+}
