@@ -134,8 +134,18 @@ struct PathResult {
   int iterations = 0;
   double residual = 0;
   std::vector<KCycle::LevelCount> counts;  // of one application
+  // Of the whole solve: a solve's residuals, unlike the one application above, can take the
+  // K-cycle's second inner step at every level (the seed: level k visited 2^k times, session 15).
+  std::vector<KCycle::LevelCount> solve_counts;
   std::vector<double> bytes;               // per level, of one application
 };
+
+// A level's count in a solve per application of the cycle (the finest level's visits).
+double per_application(const std::vector<KCycle::LevelCount>& c, int k,
+                       long long KCycle::LevelCount::*field) {
+  if (c.empty() || c[0].visits == 0) return 0;
+  return static_cast<double>(c[k].*field) / static_cast<double>(c[0].visits);
+}
 
 int run_cycle_cost(const CycleCostOptions& o) {
   const Machine m = describe_machine(o.commit);
@@ -169,7 +179,9 @@ int run_cycle_cost(const CycleCostOptions& o) {
         std::vector<std::string>{"problem", "path", "level", "rows", "nnz", "value_bytes",
                                  "matrix_bytes", "restricted_bytes", "visits", "matrix_passes",
                                  "restricted_passes", "vector_bytes", "bytes_per_cycle",
-                                 "first_sweep_bytes", "first_sweep_passes"});
+                                 "first_sweep_bytes", "first_sweep_passes",
+                                 "solve_visits_per_application",
+                                 "solve_matrix_passes_per_application"});
   std::vector<std::string> names = split_list(o.problems);
   const std::string file_name = o.matrix_name.empty()
                                     ? std::filesystem::path(o.matrix).stem().string()
@@ -256,6 +268,7 @@ int run_cycle_cost(const CycleCostOptions& o) {
         double all = 0;
         for (double v : lb) all += v;
         const double applications = static_cast<double>(kc.counts()[0].visits);
+        q.solve_counts = kc.counts();
         q.iteration_bytes = 2.0 * all / std::max(applications, 1.0) + 2.0 * spmv_bytes + 144.0 * n;
       }
     for (int p = 0; p < kPaths; ++p) {
@@ -297,7 +310,9 @@ int run_cycle_cost(const CycleCostOptions& o) {
                      num(matrix_bytes(l)), num(kc.restricted_bytes(k)), std::to_string(c.visits),
                      std::to_string(c.matrix_passes), std::to_string(c.restricted_passes),
                      num(c.vector_bytes), num(q.bytes[k]), num(kc.first_sweep_bytes(k)),
-                     std::to_string(c.first_sweep_passes)});
+                     std::to_string(c.first_sweep_passes),
+                     num(per_application(q.solve_counts, k, &KCycle::LevelCount::visits)),
+                     num(per_application(q.solve_counts, k, &KCycle::LevelCount::matrix_passes))});
         }
     }
     fmt::print("{:>14}: SpMV {:.4f} s ({:.0f} % of triad), fused/unfused cycle {:.3f} (cpu {:.3f}), "
