@@ -148,10 +148,12 @@ std::unique_ptr<Backend> make_suite_backend(const std::string& name, const Suite
     p.hierarchy.aggregation.quality_bound = exact_bound(name);
     return make_backend("pa-amg", p);
   }
-  if (name == "pa-amg-auto" || name == "pa-amg-auto-point") {
+  if (name == "pa-amg-auto" || name == "pa-amg-auto-point" || name == "pa-amg-auto-double") {
     p.krylov.method = KrylovMethod::automatic;
     // pa-amg-auto-point: the same with point Gauss-Seidel on every level (no line smoother).
     if (name == "pa-amg-auto-point") p.cycle.line_smoother = false;
+    // pa-amg-auto-double: the same with the cycle in double (no float copies of the levels).
+    if (name == "pa-amg-auto-double") p.hierarchy.single_precision_cycle = false;
     return make_backend("auto", p);
   }
   if (name == "boomeramg-pcg") {
@@ -323,7 +325,7 @@ void add_suite(CLI::App& app, int& exit_code) {
   sub->add_option("--sizes", o->sizes, "comma list of row counts (nearest grid/lattice)")
       ->capture_default_str();
   sub->add_option("--solvers", o->solvers,
-                  "pa-amg (BiCGSTAB: the default before session 11), pa-amg-flex (FCG/GCR), pa-amg-fixed (BiCGSTAB, fixed-coefficient cycle), pa-amg-auto (--precond auto --solver auto: the default), pa-amg-auto-point (the same without the line smoother), pa-amg-exact[:kappa] (BiCGSTAB, fixed coefficients, quality pairing with the exact check, kappa_bar 6.5 by default), boomeramg, boomeramg-pcg, boomeramg-default, "
+                  "pa-amg (BiCGSTAB: the default before session 11), pa-amg-flex (FCG/GCR), pa-amg-fixed (BiCGSTAB, fixed-coefficient cycle), pa-amg-auto (--precond auto --solver auto: the default), pa-amg-auto-point (the same without the line smoother), pa-amg-auto-double (the same with the cycle in double precision), pa-amg-exact[:kappa] (BiCGSTAB, fixed coefficients, quality pairing with the exact check, kappa_bar 6.5 by default), boomeramg, boomeramg-pcg, boomeramg-default, "
                   "eigen-ilut, none, direct")
       ->capture_default_str();
   sub->add_option("--aggregation", o->aggregations,
