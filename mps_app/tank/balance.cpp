@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "pamg/error.hpp"
 #include "pamg/particles/output.hpp"
+#include "tank/discrete_wall_force.hpp"
 #include "tank/impeller_parts.hpp"
 #include "tank/run.hpp"
 
@@ -132,6 +134,17 @@ TorqueBalance torque_balance(const Scene& s, const std::string& dir) {
                                                 {"skipped_area", t.skipped_area},
                                                 {"dry_area", t.dry_area}};
   }
+  // The discrete momentum equation's wall torque (tank/discrete_wall_force.hpp), with the step's
+  // parameters (the frozen run's when it was one) and its u* when the run saved it.
+  std::vector<pp::Vec<3>> predicted;
+  if (std::filesystem::exists(dir + "/liquid_final_predicted.csv")) {
+    predicted = pp::read_csv<3>(dir + "/liquid_final_predicted.csv").set.velocity;
+    if (predicted.size() != st.position.size())
+      throw Error("tank: '" + dir + "/liquid_final_predicted.csv' does not hold the run's particles");
+  }
+  const bool frozen = j.contains("mode") && j["mode"] == "quasi_static";
+  const auto fp = frozen ? frozen_flow_params(s, st) : flow_params(s, st);
+  add_wall_force_keys(out, s, wall_force_torque(st, fp, predicted));
   std::ofstream(dir + "/torque_balance.json") << out.dump(2) << "\n";
   return b;
 }

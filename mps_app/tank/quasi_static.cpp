@@ -22,6 +22,7 @@
 #include "pamg/particles/output.hpp"
 #include "tank/balance.hpp"
 #include "tank/control_torque.hpp"
+#include "tank/discrete_wall_force.hpp"
 #include "tank/quasi_static_modes.hpp"
 #include "tank/quasi_static_summary.hpp"
 #include "tank/stop_rule.hpp"
@@ -89,20 +90,7 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
         require_memory(memory.bytes, "the tank with " + std::to_string(st.position.size()) + " particles (" + memory.detail + ")");
       }
     }
-    flow::FlowParams<3> fp = flow_params(s, st);
-    // Fixed particles: nothing to shift, no density error to restore (a constant source would
-    // pile up in the incremental pressure); the pseudo-time step in l0^2/nu.
-    fp.incremental = true;
-    fp.pressure_keep = s.qs_pressure_keep;
-    fp.consistent_increment = s.qs_increment_wall == "consistent";
-    fp.pressure_stabilisation = s.qs_stabilisation;
-    fp.stabilisation_interior = s.qs_stabilisation_rows == "interior";
-    fp.stabilisation_difference = s.qs_stabilisation_form == "difference";
-    fp.pressure_keep_rows = flow::keep_rows_from(s.qs_pressure_keep_rows, "quasi_static.pressure_keep_rows");
-    fp.pressure_keep_distance = s.qs_pressure_keep_distance;
-    fp.shifting = 0.0;
-    fp.density_relaxation = 0.0;
-    fp.dt = s.qs_dt * st.spacing * st.spacing / fp.nu;
+    const flow::FlowParams<3> fp = frozen_flow_params(s, st);  // tank/discrete_wall_force.hpp
     tot.polygons = st.geometry.walls.size();
     tot.spacing = st.spacing;
     tot.dt = fp.dt;
@@ -214,6 +202,7 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
                       std::to_string(n));
         a.tank = tank_torque(s, st);
       }
+      if (last) a.wall_force = wall_force_torque(st, fp, solver.predicted());  // the discrete momentum's
       steps_csv << a.angle * 180 / std::numbers::pi << ',' << n << ',' << a.impeller.drive << ','
                 << a.impeller.drive_pressure << ',' << a.impeller.drive_viscous << ',' << a.tank.total << ','
                 << a.control[0].drive << ',' << a.control[1].drive << ',' << fi.max_change / tip_speed << ',' << growth

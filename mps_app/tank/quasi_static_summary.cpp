@@ -17,8 +17,8 @@ namespace pamg::mps::tank {
 namespace {
 double degrees(double rad) { return rad * 180 / std::numbers::pi; }
 
-nlohmann::ordered_json angle_json(const AngleResult& a) {
-  return {{"angle_deg", degrees(a.angle)}, {"particles", a.particles}, {"steps", a.steps}, {"steady", a.steady},
+nlohmann::ordered_json angle_json(const Scene& s, const AngleResult& a) {
+  nlohmann::ordered_json j = {{"angle_deg", degrees(a.angle)}, {"particles", a.particles}, {"steps", a.steps}, {"steady", a.steady},
           {"torque", a.impeller.drive}, {"torque_pressure", a.impeller.drive_pressure},
           {"torque_viscous", a.impeller.drive_viscous}, {"power_number", a.impeller.power_number},
           {"tank_torque", a.tank.total}, {"tank_torque_pressure", a.tank.pressure},
@@ -30,6 +30,8 @@ nlohmann::ordered_json angle_json(const AngleResult& a) {
           {"torque_change", std::isfinite(a.torque_change) ? nlohmann::json(a.torque_change) : nlohmann::json()},
           {"stop_reason", a.stop_reason}, {"anderson_restarts", a.restarts},
           {"anderson_dropped", a.dropped}, {"seconds", a.seconds}};
+  add_wall_force_keys(j, s, a.wall_force);
+  return j;
 }
 }  // namespace
 
@@ -45,7 +47,7 @@ void write_quasi_static_summary(const Scene& s, const RunOptions& o, const std::
     drive += a.impeller.drive / na, dp += a.impeller.drive_pressure / na, dv += a.impeller.drive_viscous / na;
     tank += a.tank.total / na, c0 += a.control[0].drive / na, c1 += a.control[1].drive / na;
     steady = steady && a.steady;
-    per_angle.push_back(angle_json(a));
+    per_angle.push_back(angle_json(s, a));
   }
   const double control = 0.5 * (c0 + c1);
   // The run's: a signal's, else the first angle that did not converge, else the last angle's.
@@ -119,6 +121,11 @@ void write_quasi_static_summary(const Scene& s, const RunOptions& o, const std::
        {{"after_fill", t.memory.after_fill}, {"after_solver", t.memory.after_solver},
         {"after_first_step", t.memory.after_first_step}}},
       {"angles", per_angle}};
+  {
+    std::vector<WallForceTorque> wf;
+    for (const auto& a : results) wf.push_back(a.wall_force);
+    add_wall_force_keys(j, s, mean_wall_force(wf));  // appended: the keys above keep their order
+  }
   std::ofstream(o.out + "/summary.json") << j.dump(2) << "\n";
   if (o.progress)
     std::fprintf(stderr, "tank quasi-static: %s, %zu angles, %ld steps (%.1f s): Np Re %.4g / %.4g through the "

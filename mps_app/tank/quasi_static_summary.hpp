@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "tank/control_torque.hpp"
+#include "tank/discrete_wall_force.hpp"
 #include "tank/run.hpp"
 
 namespace pamg::mps::tank {
@@ -24,6 +25,7 @@ struct AngleResult {
   double torque_change = 0.0;  // the drive torque's change over the last 10 steps (a fraction)
   std::string stop_reason;     // tank/stop_rule.hpp, or the signal's
   long restarts = 0, dropped = 0;  // Anderson's (flow/anderson.hpp)
+  WallForceTorque wall_force;  // the discrete momentum's wall torque of the last step (tank/discrete_wall_force.hpp)
 };
 
 // The peak resident set (getrusage, bytes) after each stage of the first angle: what each
