@@ -179,24 +179,31 @@ TEST(WallForce, OnTheTanksLayoutTheMomentsBalanceAndTheBladeFacesReadTheKnownTor
               -t.parts.front().second.first, t.drive_viscous, t.parts[0].second.second, t.parts[4].second.second,
               t.parts[5].second.second);
   EXPECT_GT(-blade_faces / exact, 0.5);  // the right sign and order (the value: the log)
-  // The continuum's mu du/dn torque of that rotation: mu omega times the integral of x_h . n_h
-  // over the impeller's faces (2 mu omega V for a closed body; overlapping parts counted twice).
-  double xn = 0.0;
-  for (pamg::index_t q : st.geometry.impeller_polygons()) {
-    V3 n = st.geometry.walls.normal(q), centre = V3::Zero();
-    const auto& poly = st.geometry.walls.polygon(q);
-    for (std::size_t k = 0; k < poly.size(); ++k) centre += st.geometry.walls.vertex(q, static_cast<pamg::index_t>(k));
-    centre /= static_cast<double>(poly.size());
-    V3 area = V3::Zero();
-    for (std::size_t k = 0; k < poly.size(); ++k)
-      area += 0.5 * st.geometry.walls.vertex(q, static_cast<pamg::index_t>(k))
-                        .cross(st.geometry.walls.vertex(q, static_cast<pamg::index_t>((k + 1) % poly.size())));
-    n[2] = 0.0, centre[2] = 0.0;
-    xn += area.norm() * centre.dot(n);
+  // The continuum's Laplacian-form torque of that rotation on the impeller's liquid, by part:
+  // -mu omega times the integral of x_h . n_h over the part's faces (-2 mu omega V for a closed
+  // body; the overlapping parts' hidden faces counted too), against the split's.
+  const double mu_omega = s.density * s.kinematic_viscosity() * s.omega();
+  const auto polygons_by_part = tank::impeller_part_polygons(st.geometry);
+  double continuum = 0.0;
+  for (std::size_t k = 0; k < polygons_by_part.size(); ++k) {
+    double xn = 0.0;
+    for (pamg::index_t q : polygons_by_part[k].second) {
+      const auto& w = st.geometry.walls;
+      const auto corners = static_cast<pamg::index_t>(w.polygon(q).size());
+      V3 n = w.normal(q), centre = V3::Zero(), area = V3::Zero();
+      for (pamg::index_t v = 0; v < corners; ++v) {
+        centre += w.vertex(q, v) / static_cast<double>(corners);
+        area += 0.5 * w.vertex(q, v).cross(w.vertex(q, (v + 1) % corners));
+      }
+      n[2] = 0.0, centre[2] = 0.0;
+      xn += area.norm() * centre.dot(n);  // x . n is constant on a vertical plane
+    }
+    continuum += -mu_omega * xn;
+    std::printf("rigid rotation, %-11s: the split's viscous %.4g N m, the continuum's mu du/dn %.4g N m\n",
+                polygons_by_part[k].first.c_str(), t.parts[k].second.second, -mu_omega * xn);
   }
-  std::printf("rigid rotation, continuum mu du/dn torque mu omega int x_h.n_h dS = %.4g N m; the split's with its "
-              "moments at the wall %.4g N m\n", s.density * s.kinematic_viscosity() * s.omega() * xn,
-              t.drive_viscous_at_wall);
+  std::printf("rigid rotation, impeller: the split's %.4g N m (moments at the wall %.4g), the continuum's %.4g N m\n",
+              t.drive_viscous, t.drive_viscous_at_wall, continuum);
   // A rigid rotation with the impeller has no stress: the Laplacian form's traction mu du/dn gives
   // it a viscous torque (printed above), the impeller's frame none.
   EXPECT_GT(std::abs(t.drive_viscous), 1.0);
