@@ -51,12 +51,12 @@ WallForceSplit wall_force_split(const pp::Walls<3>& walls, const FlowParams<3>& 
   pp::LsmpsParams lp;
   lp.re = re;
   lp.ill_conditioned = pp::IllConditioned::pseudo_inverse;
-  const auto c = pp::lsmps_coefficients<3>(all, nbr, lp, roles);
+  auto c = pp::lsmps_coefficients<3>(all, nbr, lp, roles);  // its Laplacian guarded in place (memory)
   double n0 = 0.0, lambda0 = 0.0;
   lattice_moments<3>(l0, re, n0, lambda0);
   std::vector<AffineImage> neumann(mirrors.size());
   for (std::size_t m = 0; m < mirrors.size(); ++m) neumann[m] = {mirrors[m].source, 1.0};
-  std::vector<double> lap = c.laplacian;
+  std::vector<double>& lap = c.laplacian;
   // No particle is fixed here: the closed tank's one pressure reference sits in the bulk, where
   // no row is guarded either way.
   const std::vector<std::uint8_t> fixed(un, 0);
