@@ -202,7 +202,8 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
                       std::to_string(n));
         a.tank = tank_torque(s, st);
       }
-      if (last) a.wall_force = wall_force_torque(st, fp, solver.predicted());  // the discrete momentum's
+      // The wall torque as the step's momentum equation sees it (tank/discrete_wall_force.hpp).
+      if (last) a.wall_force = wall_force_torque(st, fp, solver.predicted());
       steps_csv << a.angle * 180 / std::numbers::pi << ',' << n << ',' << a.impeller.drive << ','
                 << a.impeller.drive_pressure << ',' << a.impeller.drive_viscous << ',' << a.tank.total << ','
                 << a.control[0].drive << ',' << a.control[1].drive << ',' << fi.max_change / tip_speed << ',' << growth
