@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "level_values_row.hpp"
+#include "pamg/vector_ops.hpp"
 #include "parallel.hpp"
 #include "sweep_order.hpp"
 
@@ -83,6 +86,31 @@ inline bool row_keeps_colours(const offset_t* rp, const index_t* col, index_t i,
   return ok;
 }
 
+// validate()'s checks of row i's columns (its pointers already checked: validate_pointers):
+// in 0..cols-1 and increasing. Without branches: the rows are short and almost always valid.
+inline bool columns_valid(const offset_t* rp, const index_t* col, index_t i, std::uint32_t cols) {
+  const offset_t b = rp[i], e = rp[i + 1];
+  if (b == e) return false;  // no diagonal
+  int bad = 0;  // an int OR: a reduction the compiler vectorizes
+  for (offset_t k = b + 1; k < e; ++k) bad |= col[k] <= col[k - 1];
+  return bad == 0 && static_cast<std::uint32_t>(col[b]) < cols &&
+         static_cast<std::uint32_t>(col[e - 1]) < cols;
+}
+
+// validate()'s checks of row i's entries (its pointers already checked: validate_pointers).
+inline bool row_entries_valid(const CsrView& a, index_t i) {
+  index_t prev = -1;
+  bool ok = false;  // a positive diagonal seen
+  for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) {
+    const index_t j = a.col[k];
+    const double v = a.val[k];
+    if (j <= prev || j >= a.cols || !std::isfinite(v)) return false;
+    ok |= j == i && v > 0;
+    prev = j;
+  }
+  return ok;
+}
+
 // Where a thread writes its restricted upper entries: the first thread (the first aggregates
 // under a static schedule) into the result itself, the others into their own arrays, copied
 // after their place is known.
@@ -97,18 +125,24 @@ UpperArrays& thread_upper() {
   return u;
 }
 
-}  // namespace
-
-ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
-                           std::span<const index_t> members_ptr, std::span<const index_t> members,
-                           bool try_pattern, CsrMatrix& coarse, std::span<unsigned char> changed,
-                           std::span<float> val32, std::span<double> inv_diag,
-                           const SmootherBlocks* blocks, RestrictedUpper* upper,
-                           HugeVector<std::uint32_t>* ranges) {
+// galerkin_values with check a constant: the unchecked pass compiles as it did before the
+// checks were added (with a runtime flag it was about 6 % slower in one remap-profile run).
+template <bool check>
+ValuesPass values_pass(const CsrView& a, std::span<const index_t> aggregate,
+                       std::span<const index_t> members_ptr, std::span<const index_t> members,
+                       bool try_pattern, CsrMatrix& coarse, std::span<unsigned char> changed,
+                       std::span<float> val32, std::span<double> inv_diag,
+                       const SmootherBlocks* blocks, RestrictedUpper* upper,
+                       HugeVector<std::uint32_t>* ranges) {
   ValuesPass out;
   const index_t nc = static_cast<index_t>(members_ptr.size()) - 1;
   if (!try_pattern || coarse.rows != nc || changed.size() != static_cast<std::size_t>(nc)) {
     out.pattern_held = out.pattern_tried = false;
+    if constexpr (check) {  // not the caller's case (it makes sure), but never an unchecked read
+      for (index_t i = 0; i < a.rows && out.rows_valid; ++i)
+        out.rows_valid = row_entries_valid(a, i);
+      if (!out.rows_valid) return out;
+    }
     out.fits_float = level_values(a, val32, inv_diag);
     return out;
   }
@@ -144,17 +178,25 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
   const index_t* rank = order.rank.data();
   const index_t* color = order.color.data();
   offset_t* urp = fuse ? upper->row_ptr.data() : nullptr;
-  bool fits = true, positive = true, colours = true;
+  bool fits = true, positive = true, colours = true, valid = true;
   index_t rows_changed = 0;
+  [[maybe_unused]] const auto cols = static_cast<std::uint32_t>(a.cols);
   // The fine rows left out of every aggregate: their float copy and 1/a_ii only (and the
   // colouring's test: their entries couple blocks too).
-#pragma omp parallel for schedule(static) reduction(&& : fits, colours) if (a.rows > kParallelRows)
+#pragma omp parallel for schedule(static) reduction(&& : fits, colours, valid) \
+    if (a.rows > kParallelRows)
   for (index_t i = 0; i < a.rows; ++i)
     if (agg[i] < 0) {
+      if constexpr (check) {
+        if (!row_entries_valid(a, i)) {
+          valid = false;
+          continue;
+        }
+      }
       fits = level_row_values(rp, col, val, i, inv, v32) && fits;
       if (fuse) colours = row_keeps_colours(rp, col, i, order, fr) && colours;
     }
-#pragma omp parallel reduction(&& : fits, positive, colours) reduction(+ : rows_changed) \
+#pragma omp parallel reduction(&& : fits, positive, colours, valid) reduction(+ : rows_changed) \
     if (nc > kParallelRows)
   {
     std::vector<offset_t>& where_vec = where_array(nc);
@@ -184,9 +226,21 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
         bool row_fits = true;
         const index_t bi = fuse ? i / br : 0, lo = bi * br;
         FirstRange range(rp[i]);  // the first sweep's (first_sweep_ranges)
+        // check: the columns first (a bad one must index nothing below), in a loop of their
+        // own over the row that the one below then finds in cache; the values' finiteness in
+        // the float test (when there is one, else below) and the diagonal's sign at the diagonal.
+        [[maybe_unused]] bool positive_diag = false, finite = true;
+        if constexpr (check) {
+          if (!columns_valid(rp, col, i, cols)) {
+            valid = false;
+            continue;
+          }
+        }
         for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
           const index_t j = col[k];
           const double v = val[k];
+          if constexpr (check)
+            if (v32 == nullptr) finite &= std::abs(v) <= std::numeric_limits<double>::max();
           if (v32 != nullptr) {
             const double av = std::abs(v);
             row_fits &= (av == 0.0) | ((av >= 1e-30) & (av <= 1e30));  // no branches
@@ -194,6 +248,7 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
           }
           if (j == i) {
             inv[i] = 1.0 / v;
+            if constexpr (check) positive_diag = v > 0;  // its only diagonal: columns increase
             // restricted_upper()'s diagonal entry: the rounding of a_ii in single precision.
             if (fuse && single) {
               if (const double d = v - static_cast<double>(static_cast<float>(v)); d != 0) {
@@ -231,6 +286,7 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
           hit[p - cs] = 1;
         }
         fits = fits && row_fits;
+        if constexpr (check) valid = valid && finite && positive_diag;
         if (fr != nullptr) range.store(fr, i);
       }
       if (fuse) urp[ic + 1] = static_cast<offset_t>(ucol.size() - upper_start);
@@ -273,7 +329,24 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
   out.fits_float = fits;
   out.blocks_held = fuse && colours;
   out.upper_built = out.blocks_held && fits;
+  // A value that is not finite fails the float test too: then (and only then) the values are
+  // checked exactly (a float test fails for large finite values as well).
+  out.rows_valid = valid && (fits || !check || v32 == nullptr || all_finite(a.val));
   return out;
+}
+
+}  // namespace
+
+ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
+                           std::span<const index_t> members_ptr, std::span<const index_t> members,
+                           bool try_pattern, CsrMatrix& coarse, std::span<unsigned char> changed,
+                           std::span<float> val32, std::span<double> inv_diag,
+                           const SmootherBlocks* blocks, RestrictedUpper* upper,
+                           HugeVector<std::uint32_t>* ranges, bool check) {
+  return check ? values_pass<true>(a, aggregate, members_ptr, members, try_pattern, coarse,
+                                   changed, val32, inv_diag, blocks, upper, ranges)
+               : values_pass<false>(a, aggregate, members_ptr, members, try_pattern, coarse,
+                                    changed, val32, inv_diag, blocks, upper, ranges);
 }
 
 void aggregate_members(const Aggregates& agg, std::vector<index_t>& ptr,

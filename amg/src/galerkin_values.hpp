@@ -25,6 +25,10 @@ struct ValuesPass {
   // the colouring held and the values fit the precision of val32).
   bool blocks_held = false;
   bool upper_built = false;
+  // With check: every row of the fine level passed validate()'s checks of its entries (columns
+  // in range and increasing, values finite, a positive diagonal). When not, everything the pass
+  // wrote is garbage, and the caller restores what it overwrote and throws validate()'s message.
+  bool rows_valid = true;
 };
 
 // One pass over the fine level `a`, aggregate by aggregate (members_ptr/members: Level's, of
@@ -43,13 +47,17 @@ struct ValuesPass {
 // cross blocks are checked against the colouring on the way. ranges (with blocks and upper, or
 // null): resized to 2 a.rows and filled with first_sweep_ranges(a, *blocks) from the same test
 // of each entry (valid where upper_built).
+// check (with try_pattern, coarse of nc rows and changed of nc entries: the caller makes sure;
+// and after validate_pointers(a)): the pass also validates each row's entries as it reads them
+// (ValuesPass::rows_valid), so that a matrix handed over is read once, not once to validate and
+// once for its values (Hierarchy::remap).
 ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
                            std::span<const index_t> members_ptr, std::span<const index_t> members,
                            bool try_pattern, CsrMatrix& coarse, std::span<unsigned char> changed,
                            std::span<float> val32, std::span<double> inv_diag,
                            const SmootherBlocks* blocks = nullptr,
                            RestrictedUpper* upper = nullptr,
-                           HugeVector<std::uint32_t>* ranges = nullptr);
+                           HugeVector<std::uint32_t>* ranges = nullptr, bool check = false);
 
 // The same for a level without a coarser one (the coarsest): 1/a_ii and the float copy; returns
 // whether every value fits a float.

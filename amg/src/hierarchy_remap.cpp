@@ -108,26 +108,58 @@ void mark_parts(KCycleParts& parts, int k, const detail::ValuesPass& pass) {
 
 bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool keep_coarse_factor,
                       KCycleParts* parts) {
+  bool taken = false;
+  return remap_matrix(a, old_row, keep_coarse_factor, parts, nullptr, taken);
+}
+
+bool Hierarchy::remap(CsrMatrix&& a, std::span<const index_t> old_row, bool keep_coarse_factor,
+                      KCycleParts* parts) {
+  bool taken = false;
+  const bool ok = remap_matrix(a.view(), old_row, keep_coarse_factor, parts, &a, taken);
+  if (!ok && taken) a = std::move(levels_[0].a);  // the caller's again, for its new setup
+  return ok;
+}
+
+bool Hierarchy::remap_matrix(const CsrView& a, std::span<const index_t> old_row,
+                             bool keep_coarse_factor, KCycleParts* parts, CsrMatrix* owned,
+                             bool& taken) {
   const index_t old_rows = levels_[0].a.rows;
   check_map(old_row, a.rows, old_rows);
   std::vector<SetupPhase> profile;
   detail::PhaseTimer timer(profile);
+  bool same_rows = a.rows == old_rows;  // this level's rows are the old ones, in order
+  for (index_t i = 0; same_rows && i < a.rows; ++i) same_rows = old_row[i] == i;
+  Level& fine = levels_[0];
   // Validates A; the symmetry test only when HierarchyParams::symmetry leaves it to us (the
   // dam break says symmetric: its PPE is by construction). Without the test, A is validated
   // into the spare matrix in the same pass (detail::validate_into), swapped in below: one read
   // of A where validate() and the copy were two (the dam break at 2e4 particles: 0.7 + 0.4 ms
-  // of a 6.3 ms remap, docs/solver.md "Session 11").
-  const bool into_spare = params_.symmetry != Symmetry::automatic;
+  // of a 6.3 ms remap, docs/solver.md "Session 11"). A handed over needs no copy, and on the
+  // old rows and aggregates not even that read: level 0's values pass checks each row
+  // (`checked`), the new matrix taken only after it (docs/history/solver-log.md, "Session 15:
+  // the dam break's reuse step").
+  const bool given = params_.symmetry != Symmetry::automatic;
+  const bool checked = owned != nullptr && given && same_rows && num_levels() > 1 &&
+                       levels_[1].a.rows == fine.to_coarse.count &&
+                       static_cast<index_t>(fine.members_ptr.size()) == fine.to_coarse.count + 1;
   bool symmetric = params_.symmetry == Symmetry::symmetric;
-  if (into_spare) detail::validate_into(a, spare_);
+  if (checked) detail::validate_pointers(a);  // the rows' entries: in the values pass
+  else if (owned != nullptr && given) validate(a);
+  else if (given) detail::validate_into(a, spare_);
   else symmetric = checked_symmetry(a, false);
-  timer.done("validate", -1);
-  bool same_rows = a.rows == old_rows;  // this level's rows are the old ones, in order
-  for (index_t i = 0; same_rows && i < a.rows; ++i) same_rows = old_row[i] == i;
+  timer.done(checked ? "validate_pointers" : "validate", -1);  // the profile tells which
   // Only now the hierarchy changes: a bad map or matrix above leaves it as it was. Copied into
   // the old arrays: no new pages while the matrix does not grow.
-  Level& fine = levels_[0];
-  if (into_spare) {
+  auto take = [&] {
+    fine.a = std::move(*owned);
+    taken = true;
+    symmetric_ = symmetric;
+  };
+  if (checked) {
+    // Taken after level 0's pass below.
+  } else if (owned != nullptr) {
+    take();
+  } else if (given) {
     std::swap(fine.a, spare_);  // the old matrix's arrays take the next remap's
   } else {
     fine.a.rows = a.rows;
@@ -136,7 +168,7 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool k
     detail::copy_large(fine.a.col, a.col);
     detail::copy_large(fine.a.val, a.val);
   }
-  symmetric_ = symmetric;
+  if (!checked) symmetric_ = symmetric;
   timer.done("copy", -1);
   const index_t coarsest_rows = levels_.back().a.rows;  // before the remap
   const bool single = params_.single_precision_cycle;
@@ -147,15 +179,16 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool k
   // the last step's coarse pattern renumbered as the coarse rows were, then one pass over the
   // level for its float copy, 1/a_ii and the coarse values in place on that pattern; the coarse
   // rows whose pattern changed are then rebuilt alone (galerkin_patch.hpp).
-  auto values = [&](Level& l) {
-    l.inv_diag.resize(static_cast<std::size_t>(l.a.rows));
-    l.val32.resize(single ? static_cast<std::size_t>(l.a.nnz()) : 0);
+  auto values = [&](Level& l, const CsrView& m) {
+    l.inv_diag.resize(static_cast<std::size_t>(m.rows));
+    l.val32.resize(single ? static_cast<std::size_t>(m.nnz()) : 0);
   };
   for (int k = 0; k + 1 < num_levels(); ++k) {
     Level& l = levels_[k];
     Level& c = levels_[k + 1];
     CsrMatrix& spare = coarse_spare_[static_cast<std::size_t>(k) + 1];
-    const CsrView view = l.a.view();
+    const bool check = checked && k == 0;  // A is not level 0's yet: it is read from the caller's
+    CsrView view = check ? a : l.a.view();
     bool try_pattern = same_rows;
     if (!same_rows) {
       // The composed aggregates as one pass: a single Galerkin sum instead of one per pass.
@@ -171,7 +204,15 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool k
       try_pattern = same_rows || detail::renumber_pattern(map, c.a, spare);
       timer.done("remap", k);
     }
-    values(l);
+    // A refused by the checked pass must find level 0's values and level 1's as they were:
+    // level 1's are kept aside (a swap, no copy); level 0's 1/a_ii and float copy are remade
+    // from the old matrix, bitwise the same (the same formulas as every pass that makes them).
+    const bool had_val32 = !l.val32.empty();
+    if (check) {
+      coarse_values_spare_.resize(c.a.val.size());
+      std::swap(c.a.val, coarse_values_spare_);
+    }
+    values(l, view);
     // The last cycle's blocks and restricted upper part of this level, when it had both.
     const bool fuse = parts != nullptr && k < static_cast<int>(parts->blocks.size()) &&
                       k < static_cast<int>(parts->upper.size());
@@ -181,7 +222,18 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool k
     const detail::ValuesPass pass = detail::galerkin_values(
         view, l.to_coarse.aggregate, l.members_ptr, l.members, try_pattern, c.a, changed,
         l.val32, l.inv_diag, fuse ? &parts->blocks[k] : nullptr,
-        fuse ? &parts->upper[k] : nullptr, fuse ? &parts->first_ranges[k] : nullptr);
+        fuse ? &parts->upper[k] : nullptr, fuse ? &parts->first_ranges[k] : nullptr, check);
+    if (check) {
+      if (!pass.rows_valid) {
+        std::swap(c.a.val, coarse_values_spare_);
+        values(l, l.a.view());
+        if (!detail::level_values(l.a.view(), l.val32, l.inv_diag) || !had_val32) l.val32.clear();
+        validate(a);  // throws its message for the first bad row
+        throw Error("remap: the values pass refused a matrix that validate() accepts");
+      }
+      take();
+      view = l.a.view();  // the same arrays, now the hierarchy's
+    }
     if (!pass.fits_float) l.val32.clear();
     if (parts != nullptr) mark_parts(*parts, k, pass);
     // The profile tells which: values on the kept pattern, some rows rebuilt, or a new pattern.
@@ -203,7 +255,7 @@ bool Hierarchy::remap(const CsrView& a, std::span<const index_t> old_row, bool k
   }
   Level& last = levels_.back();
   if (parts != nullptr) mark_parts(*parts, num_levels() - 1, detail::ValuesPass{});
-  values(last);
+  values(last, last.a.view());
   if (!detail::level_values(last.a.view(), last.val32, last.inv_diag)) last.val32.clear();
   timer.done("finish", num_levels() - 1);
   // The coarsest rows are the old ones (none added or removed): its factorisation may stay.

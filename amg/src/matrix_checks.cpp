@@ -234,6 +234,19 @@ void validate(const CsrView& a, const CsrRequirements& need) {
   if (first_bad < a.rows) throw_row_problem(a, need, first_bad);
 }
 
+namespace detail {
+
+void validate_pointers(const CsrView& a) {
+  check_shape(a, CsrRequirements{});
+  const offset_t nnz = a.row_ptr[a.rows];
+  bool ok = true;
+  for (index_t i = 0; i < a.rows; ++i)  // 8 bytes a row: a few µs at 2e4 rows
+    ok &= (0 <= a.row_ptr[i]) & (a.row_ptr[i] <= a.row_ptr[i + 1]) & (a.row_ptr[i + 1] <= nnz);
+  if (!ok) validate(a);  // throws for the first bad row, whatever its problem
+}
+
+}  // namespace detail
+
 bool is_symmetric(const CsrView& a, double rel_tol) {
   if (a.rows != a.cols) return false;
   if (a.rows == 0) return true;

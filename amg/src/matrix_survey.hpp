@@ -33,4 +33,10 @@ MatrixSurvey survey_matrix(const CsrView& a, bool test_symmetry, FinestValues* v
 // part of a and part of what it held.
 void validate_into(const CsrView& a, CsrMatrix& out);
 
+// The part of validate(a) (default requirements) that reads no row: the sizes, and every row's
+// pointers in order within the arrays (throws validate's message, for the first bad row of any
+// kind, when they are not). Afterwards the rows can be read safely; their entries are checked by
+// the reader (galerkin_values with check, Hierarchy::remap of a matrix handed over).
+void validate_pointers(const CsrView& a);
+
 }  // namespace pamg::detail

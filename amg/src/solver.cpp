@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "equilibration.hpp"
@@ -258,6 +259,54 @@ struct Solver::Impl {
     setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     print_setup("setup");
   }
+
+  // Solver::remap; owned: the matrix a views when handed over (then the hierarchy, or a new
+  // setup, takes it: no copy).
+  bool remap(const CsrView& a, std::span<const index_t> old_row, CsrMatrix* owned) {
+    // Nothing to carry over, or a hierarchy of the equilibrated matrix, whose scaling would
+    // change with the new diagonal: a full setup. (Equilibration::automatic is decided at full
+    // setups.)
+    if (!hierarchy || eq.active()) {
+      setup(a, owned);
+      return false;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    // The last cycle's colouring and restricted upper parts: the remap's values pass builds the
+    // new parts in them (KCycleParts), the cycle then takes them as they are.
+    KCycleParts parts;
+    if (auto* cycle = dynamic_cast<KCycle*>(precond.get())) parts = cycle->release_parts();
+    precond.reset();
+    bool remapped = false;
+    try {
+      const bool keep = params.reuse.keep_coarse_factor;
+      remapped = owned ? hierarchy->remap(std::move(*owned), old_row, keep, &parts)
+                       : hierarchy->remap(a, old_row, keep, &parts);
+    } catch (...) {  // a bad map or matrix: the hierarchy is as it was, and so is a new cycle
+      precond = std::make_unique<KCycle>(*hierarchy, resolve_cycle(*hierarchy));
+      throw;
+    }
+    if (!remapped) {
+      // The carried aggregates do not fit this matrix: a new setup, timed as the whole cost.
+      // (A matrix handed over is the caller's again: Hierarchy::remap took it only on success.)
+      precond.reset();
+      hierarchy.reset();
+      if (owned) setup(owned->view(), owned);
+      else setup(a);
+      setup_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return false;
+    }
+    // The cycle's construction in the remap's profile too (as in a setup's).
+    auto cycle = std::make_unique<KCycle>(*hierarchy, resolve_cycle(*hierarchy), std::move(parts));
+    const std::vector<SetupPhase> cycle_profile = cycle->build_profile();
+    precond = std::move(cycle);
+    collect_info();  // the hierarchy's profile, then the cycle's
+    info.setup_profile.insert(info.setup_profile.end(), cycle_profile.begin(),
+                              cycle_profile.end());
+    setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    print_setup("remap");
+    return true;
+  }
 };
 
 Solver::Solver(const CsrView& a, const Params& params) : impl_(std::make_unique<Impl>()) {
@@ -301,46 +350,11 @@ void Solver::refresh(const CsrView& a) {
 }
 
 bool Solver::remap(const CsrView& a, std::span<const index_t> old_row) {
-  Impl& s = *impl_;
-  // Nothing to carry over, or a hierarchy of the equilibrated matrix, whose scaling would change
-  // with the new diagonal: a full setup. (Equilibration::automatic is decided at full setups.)
-  if (!s.hierarchy || s.eq.active()) {
-    s.setup(a);
-    return false;
-  }
-  const auto start = std::chrono::steady_clock::now();
-  // The last cycle's colouring and restricted upper parts: the remap's values pass builds the
-  // new parts in them (KCycleParts), the cycle then takes them as they are.
-  KCycleParts parts;
-  if (auto* cycle = dynamic_cast<KCycle*>(s.precond.get())) parts = cycle->release_parts();
-  s.precond.reset();
-  bool remapped = false;
-  try {
-    remapped = s.hierarchy->remap(a, old_row, s.params.reuse.keep_coarse_factor, &parts);
-  } catch (...) {  // a bad map or matrix: the hierarchy is as it was, and so is a new cycle
-    s.precond = std::make_unique<KCycle>(*s.hierarchy, s.resolve_cycle(*s.hierarchy));
-    throw;
-  }
-  if (!remapped) {
-    // The carried aggregates do not fit this matrix: a new setup, timed as the whole cost.
-    s.precond.reset();
-    s.hierarchy.reset();
-    s.setup(a);
-    s.setup_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return false;
-  }
-  // The cycle's construction in the remap's profile too (as in a setup's).
-  auto cycle =
-      std::make_unique<KCycle>(*s.hierarchy, s.resolve_cycle(*s.hierarchy), std::move(parts));
-  const std::vector<SetupPhase> cycle_profile = cycle->build_profile();
-  s.precond = std::move(cycle);
-  s.collect_info();  // the hierarchy's profile, then the cycle's
-  s.info.setup_profile.insert(s.info.setup_profile.end(), cycle_profile.begin(),
-                              cycle_profile.end());
-  s.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  s.print_setup("remap");
-  return true;
+  return impl_->remap(a, old_row, nullptr);
+}
+
+bool Solver::remap(CsrMatrix&& a, std::span<const index_t> old_row) {
+  return impl_->remap(a.view(), old_row, &a);
 }
 
 SolveReport Solver::solve(std::span<const double> b, std::span<double> x) {

@@ -74,6 +74,14 @@ class Hierarchy {
   // (cycle_kernels.hpp, KCycleParts).
   bool remap(const CsrView& a, std::span<const index_t> old_row, bool keep_coarse_factor = false,
              KCycleParts* parts = nullptr);
+  // The same, taking A over as the finest level (h.remap(std::move(a), old_row)): no copy of A
+  // and, when the symmetry is given (HierarchyParams::symmetry) and the rows are the old ones in
+  // order, no separate validation either: level 0's values pass checks each row as it reads it
+  // and, for a bad matrix, restores what it overwrote before throwing validate()'s message.
+  // A is taken only when this returns true; when it returns false or throws, A is the caller's
+  // as it came (for a new setup, or for its error).
+  bool remap(CsrMatrix&& a, std::span<const index_t> old_row, bool keep_coarse_factor = false,
+             KCycleParts* parts = nullptr);
 
   int num_levels() const { return static_cast<int>(levels_.size()); }
   const Level& level(int k) const { return levels_[k]; }
@@ -101,6 +109,9 @@ class Hierarchy {
   // false: a coarse diagonal lost (refresh throws). keep_coarse_factor as in remap().
   // symmetric: checked_symmetry(a, ...) of the validated A.
   bool refresh_values(const CsrView& a, bool symmetric, bool keep_coarse_factor = false);
+  // Both remap()s: owned is the matrix a views when handed over (taken: it became level 0).
+  bool remap_matrix(const CsrView& a, std::span<const index_t> old_row, bool keep_coarse_factor,
+                    KCycleParts* parts, CsrMatrix* owned, bool& taken);
 
   HierarchyParams params_;
   std::vector<Level> levels_;
@@ -110,6 +121,9 @@ class Hierarchy {
   // remap(): per coarse level, the arrays its renumbered or mended pattern is built into before
   // being swapped in (galerkin_patch.hpp): no new pages while the level does not grow.
   std::vector<CsrMatrix> coarse_spare_;
+  // remap() of a matrix handed over: level 1's values before level 0's checked pass overwrote
+  // them, swapped back when the new matrix is refused (the hierarchy is then as it was).
+  std::vector<double> coarse_values_spare_;
   std::unique_ptr<DirectSolver> coarse_;
   bool symmetric_ = false;
   HierarchyInfo info_;

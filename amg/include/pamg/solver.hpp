@@ -40,6 +40,12 @@ class Solver {
   // new preconditioner instead (no hierarchy, or the carried aggregates lost a coarse diagonal).
   // Throws pamg::Error for a bad map or matrix.
   bool remap(const CsrView& a, std::span<const index_t> old_row);
+  // The same, taking the matrix over (solver.remap(std::move(a), old_row)): the hierarchy makes
+  // no copy of it and, when the symmetry is given and the rows are the old ones in order, checks
+  // it in the pass that makes the new values (Hierarchy::remap) instead of a pass of its own.
+  // A new setup, when there is one, takes it over too (as the constructor above). A remap
+  // refused for a bad map or matrix leaves A as it came.
+  bool remap(CsrMatrix&& a, std::span<const index_t> old_row);
   // Solves A x = b; x holds the initial guess on entry. Throws pamg::Error on wrong sizes or
   // non-finite input; a solve that does not converge returns a report that says why.
   SolveReport solve(std::span<const double> b, std::span<double> x);
