@@ -36,6 +36,7 @@ struct RemapProfileOptions {
   int grid = 150;  // without --matrix: the 5-point Poisson matrix on grid x grid points
   int repeats = 100;
   int threads = 1;
+  bool hand_over = false;  // each remap takes a copy of the matrix over (as the dam break)
 };
 
 double cpu_now() {
@@ -72,9 +73,10 @@ int run_remap_profile(const RemapProfileOptions& o) {
   std::map<std::pair<std::string, int>, std::pair<std::vector<double>, std::vector<double>>> t;
   std::vector<double> total_cpu, total_wall;
   for (int r = 0; r < o.repeats; ++r) {
+    CsrMatrix next = o.hand_over ? copy(a.view()) : CsrMatrix{};  // untimed, as the assembly
     const double c0 = cpu_now();
     const auto w0 = std::chrono::steady_clock::now();
-    if (!s.remap(a.view(), same)) {
+    if (!(o.hand_over ? s.remap(std::move(next), same) : s.remap(a.view(), same))) {
       fmt::print(stderr, "remap-profile: remap {} fell back to a full setup\n", r);
       return 1;
     }
@@ -95,7 +97,10 @@ int run_remap_profile(const RemapProfileOptions& o) {
       {"matrix", o.matrix.empty() ? fmt::format("poisson2d {0} x {0}", o.grid) : o.matrix});
   comments.push_back({"size", fmt::format("{} rows, {} entries, {} levels", a.rows, a.nnz(),
                                           s.hierarchy_info().levels.size())});
-  comments.push_back({"remap", "Solver::remap with the identity map, dam break parameters"});
+  comments.push_back({"remap", o.hand_over ? "Solver::remap(CsrMatrix&&) of a fresh copy, the "
+                                              "identity map, dam break parameters"
+                                            : "Solver::remap with the identity map, dam break "
+                                              "parameters"});
   comments.push_back(
       {"iterations", fmt::format("{} after the setup, {} after the remaps", before, after)});
   CsvWriter csv(o.csv, comments,
@@ -134,6 +139,8 @@ void add_remap_profile(CLI::App& app, int& exit_code) {
   sub->add_option("--threads", o->threads, "OpenMP threads")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  sub->add_flag("--hand-over", o->hand_over,
+                "each remap takes a fresh copy of the matrix over (Solver::remap(CsrMatrix&&))");
   sub->add_option("--csv", o->csv, "output CSV")->required();
   sub->add_option("--commit", o->commit, "commit for the CSV header (default: configure time)");
   sub->callback([o, &exit_code] { exit_code = run_remap_profile(*o); });

@@ -80,22 +80,18 @@ class PamgBackend final : public Backend {
   }
 
   void update(const CsrView& a, std::span<const index_t> old_row) override {
-    const ReuseParams& r = params_.reuse;
-    if (!r.enabled || !solver_ || rebuild_pending_ || (r.max_updates > 0 && updates_ >= r.max_updates))
-      return setup(a);
-    if (old_row.size() == static_cast<std::size_t>(a.rows)) {  // else remap says what is wrong
-      long long kept = 0;
-      for (index_t o : old_row) kept += o >= 0;
-      changed_rows_ += (a.rows - kept) + (solver_->matrix().rows - kept);
-    }
-    if (static_cast<double>(changed_rows_) > r.max_changed_rows * static_cast<double>(full_rows_))
-      return setup(a);
+    if (!reuse_now(a.rows, old_row)) return setup(a);
     detail::Stopwatch clock;
     reused_ = solver_->remap(a, old_row);
-    if (!reused_) return full_setup_done(clock, a.rows);  // the solver set up afresh
-    setup_seconds_ = clock.seconds();
-    setup_cpu_seconds_ = clock.cpu_seconds();
-    ++updates_;
+    updated(clock, a.rows);
+  }
+
+  void update(CsrMatrix&& a, std::span<const index_t> old_row) override {
+    if (!reuse_now(a.rows, old_row)) return setup(std::move(a));
+    const index_t rows = a.rows;
+    detail::Stopwatch clock;
+    reused_ = solver_->remap(std::move(a), old_row);
+    updated(clock, rows);
   }
 
   SolveReport solve(std::span<const double> b, std::span<double> x) override {
@@ -120,6 +116,30 @@ class PamgBackend final : public Backend {
   }
 
  private:
+  // update(): whether the rules of ReuseParams let this matrix of `rows` rows carry the
+  // aggregates over (counting its rows added and removed).
+  bool reuse_now(index_t rows, std::span<const index_t> old_row) {
+    const ReuseParams& r = params_.reuse;
+    if (!r.enabled || !solver_ || rebuild_pending_ ||
+        (r.max_updates > 0 && updates_ >= r.max_updates))
+      return false;
+    if (old_row.size() == static_cast<std::size_t>(rows)) {  // else remap says what is wrong
+      long long kept = 0;
+      for (index_t o : old_row) kept += o >= 0;
+      changed_rows_ += (rows - kept) + (solver_->matrix().rows - kept);
+    }
+    return static_cast<double>(changed_rows_) <=
+           r.max_changed_rows * static_cast<double>(full_rows_);
+  }
+
+  // After Solver::remap (reused_ its answer).
+  void updated(const detail::Stopwatch& clock, index_t rows) {
+    if (!reused_) return full_setup_done(clock, rows);  // the solver set up afresh
+    setup_seconds_ = clock.seconds();
+    setup_cpu_seconds_ = clock.cpu_seconds();
+    ++updates_;
+  }
+
   void full_setup_done(const detail::Stopwatch& clock, index_t rows) {
     setup_seconds_ = clock.seconds();
     setup_cpu_seconds_ = clock.cpu_seconds();

@@ -130,7 +130,7 @@ class Simulation {
                  double dt, StepInfo& info);
   // The PPE backend's setup: a full one, or with Scene::reuse the update of the last one through
   // the particles' identities (a row continues the row of the same particle at the last setup).
-  void setup_ppe(const particles::LinearSystem& s, StepInfo& info);
+  void setup_ppe(particles::LinearSystem& s, StepInfo& info);  // may take s.a over
   Params backend_params() const;
   // The end of a step: u += dt (-grad/rho + acceleration), x += dt of that change for the fluid
   // particles; the Courant number, check_state, and the clock.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "dam_break/simulation.hpp"
 #include "dam_break/step_helpers.hpp"
@@ -23,7 +24,7 @@ using detail::Clock;
 using detail::since;
 using detail::stop;
 
-void Simulation::setup_ppe(const pp::LinearSystem& s, StepInfo& info) {
+void Simulation::setup_ppe(pp::LinearSystem& s, StepInfo& info) {
   const auto rows = static_cast<index_t>(s.particle_of.size());
   std::vector<std::size_t> id_of_row(static_cast<std::size_t>(rows));
   for (index_t r = 0; r < rows; ++r) {
@@ -42,8 +43,10 @@ void Simulation::setup_ppe(const pp::LinearSystem& s, StepInfo& info) {
       kept += old_row[r] >= 0;
     }
     info.ppe_rows_changed = (rows - kept) + (last_ppe_rows_ - kept);
+    // Handed over: the solver keeps the freshly assembled matrix as its finest level (no copy)
+    // and checks it in the pass that makes the coarse values; s.a is empty afterwards.
     if (scene_.reuse && !ppe_full_setup_next_)
-      backend_->update(s.a.view(), old_row);
+      backend_->update(std::move(s.a), old_row);
     else
       backend_->setup(s.a.view());
   } else {
@@ -69,8 +72,12 @@ void Simulation::solve_ppe(std::span<const Vec2> x, std::span<const Vec2> u,
   std::copy(surface_value_.begin(), surface_value_.end(), dirichlet.begin());
   pp::AssemblyOptions opt;
   opt.image_of = image_of;
-  pp::LinearSystem s = pp::assemble_mps_laplacian<2>(x, nbr_, p_laplacian_, roles, dirichlet, opt);
+  auto assemble = [&] {
+    return pp::assemble_mps_laplacian<2>(x, nbr_, p_laplacian_, roles, dirichlet, opt);
+  };
+  pp::LinearSystem s = assemble();
   const auto rows = static_cast<index_t>(s.rhs.size());
+  const long long nonzeros = s.a.nnz();  // s.a may be handed over to the backend (setup_ppe)
   if (!image_constant.empty()) {
     // An image's value is its source's plus b_j: -sum c_ij (p_s + b_j - p_i) moves
     // sum c_ij b_j to the right-hand side.
@@ -105,6 +112,9 @@ void Simulation::solve_ppe(std::span<const Vec2> x, std::span<const Vec2> u,
     if (&b == backend_.get()) {
       setup_ppe(s, info);
     } else {
+      // The direct fallback after a failed solve: the matrix again when it was handed over
+      // (the same assembly, so the same matrix; only on this rare path).
+      if (s.a.row_ptr.empty()) s.a = assemble().a;
       b.setup(s.a.view());
     }
     const SolveReport rep = b.solve(s.rhs, xs);
@@ -116,7 +126,7 @@ void Simulation::solve_ppe(std::span<const Vec2> x, std::span<const Vec2> u,
     info.ppe_iterations += rep.iterations;
     info.ppe_residual = rep.relative_residual;
     info.ppe_memory_bytes = rep.hierarchy.memory_bytes;
-    info.ppe_nonzeros = s.a.nnz();
+    info.ppe_nonzeros = nonzeros;
     return rep;
   };
   SolveReport rep = solve_with(*backend_, sol);

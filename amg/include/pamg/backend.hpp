@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "pamg/csr.hpp"
@@ -37,6 +38,13 @@ class Backend {
   virtual void update(const CsrView& a, std::span<const index_t> old_row) {
     (void)old_row;
     setup(a);
+  }
+  // The same, taking A over (as setup(CsrMatrix&&)): PA-AMG's hierarchy keeps this matrix as its
+  // finest level instead of copying it, and checks it in the pass that makes the new values
+  // (Solver::remap(CsrMatrix&&)). The default updates from a view and frees it.
+  virtual void update(CsrMatrix&& a, std::span<const index_t> old_row) {
+    const CsrMatrix owned = std::move(a);
+    update(owned.view(), old_row);
   }
   // Solves with the tolerance, iteration cap and method of the params given at creation;
   // x holds the initial guess. report.relative_residual is recomputed from x.
