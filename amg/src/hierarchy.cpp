@@ -270,6 +270,7 @@ void Hierarchy::update_info() {
   info_.operator_complexity = nnz / static_cast<double>(levels_[0].a.nnz());
   if (coarse_) info_.memory_bytes += coarse_->memory_bytes();
   info_.memory_bytes += spare_.memory_bytes();  // remap's spare finest matrix
+  info_.memory_bytes += coarse_values_spare_.size() * sizeof(double);  // level 1 values, kept
 }
 
 }  // namespace pamg
