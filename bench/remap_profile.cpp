@@ -10,6 +10,8 @@
 // the exit status is 1.
 //   OMP_NUM_THREADS=1 pamg-bench remap-profile --matrix dam_like.petsc --repeats 150
 //       --csv bench/results/dam14_s14/remap_profile.csv
+// --hand-over: each remap takes a fresh copy of the matrix over (Solver::remap(CsrMatrix&&), the
+// dam break's path since session 15: no copy, and the checks inside level 0's values pass).
 #include <fmt/format.h>
 #include <omp.h>
 
