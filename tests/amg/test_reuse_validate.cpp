@@ -4,6 +4,7 @@
 // what validate() says about a bad matrix, and leave the hierarchy as it was when it throws,
 // through the alternation of the two buffers.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -203,4 +204,36 @@ TEST(ReuseValidate, BackendUpdateTakingTheMatrixOverSolvesAsTheCopy) {
     EXPECT_EQ(r1.iterations, r2.iterations) << "step " << step;
     EXPECT_EQ(x1, x2) << "step " << step;
   }
+}
+
+// Above the parallel pass's threshold (50 000 aggregates) at 2 threads: a bad row in another
+// thread's share of the aggregates is found and refused as at 1 thread, and a good matrix gives
+// the hierarchy of the spare-matrix remap.
+TEST(ReuseValidate, HandedOverMatrixIsCheckedAtTwoThreads) {
+  const pamg::CsrMatrix a = pamg::gallery::perturbed_poisson2d(480, 480, 0.3, 11);
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(2);
+  pamg::HierarchyParams given;
+  given.symmetry = pamg::Symmetry::symmetric;
+  pamg::Hierarchy h(a.view(), given), ref(a.view(), given);
+  ASSERT_GT(h.level(1).a.rows, 50000);
+  const std::vector<index_t> id = identity_map(a.rows);
+  const pamg::CsrMatrix next = scaled(a, 1e-3);
+  for (const index_t row : {index_t{17}, a.rows - 17}) {  // near either end of the aggregates
+    pamg::CsrMatrix bad = next;
+    bad.col[bad.row_ptr[row] + 1] = a.cols + 3;
+    const std::string expected = validate_message(bad);
+    ASSERT_NE(expected.find("row " + std::to_string(row)), std::string::npos) << expected;
+    try {
+      (void)h.remap(std::move(bad), id);
+      ADD_FAILURE() << "row " << row << ": a bad matrix was accepted";
+    } catch (const pamg::Error& e) {
+      EXPECT_EQ(std::string(e.what()), expected);
+    }
+    expect_same_levels(h, ref, "after a bad matrix at 2 threads");
+  }
+  ASSERT_TRUE(h.remap(pamg::CsrMatrix(next), id));
+  ASSERT_TRUE(ref.remap(next.view(), id));
+  expect_same_levels(h, ref, "after a valid matrix at 2 threads");
+  omp_set_num_threads(saved);
 }
