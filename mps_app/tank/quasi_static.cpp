@@ -95,6 +95,7 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
     fp.incremental = true;
     fp.pressure_keep = s.qs_pressure_keep;
     fp.consistent_increment = s.qs_increment_wall == "consistent";
+    fp.consistent_source = s.qs_pressure_anchor == "consistent";  // the bulk pin only sets the level
     fp.pressure_stabilisation = s.qs_stabilisation;
     fp.stabilisation_interior = s.qs_stabilisation_rows == "interior";
     fp.stabilisation_difference = s.qs_stabilisation_form == "difference";

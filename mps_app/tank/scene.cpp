@@ -124,7 +124,7 @@ void Scene::validate() const {
     throw Error("tank: solver.pressure_anchor = '" + pressure_anchor + "' is not one of particle, fixed_point, consistent");
   if (pressure_anchor != "particle" && mode == "quasi_static")
     throw Error("tank: solver.pressure_anchor = '" + pressure_anchor + "' is the moving run's; the quasi-static run "
-                "pins its pressure at the particle nearest a point in the bulk");
+                "pins its pressure at the particle nearest a point in the bulk and takes quasi_static.pressure_anchor");
   if (pressure_keep < 1 && mode == "quasi_static")
     throw Error("tank: solver.pressure_keep = " + std::to_string(pressure_keep) +
                 " is the moving run's; the quasi-static run takes quasi_static.pressure_keep");
@@ -160,6 +160,8 @@ void Scene::validate() const {
   require(qs_pressure_keep_distance >= 0 && qs_pressure_keep_distance <= 100, "quasi_static.pressure_keep_distance",
           qs_pressure_keep_distance, "[0, 100] l0");
   require(qs_modes >= 0 && qs_modes <= 500, "quasi_static.modes", qs_modes, "0 to 500");
+  if (qs_pressure_anchor != "particle" && qs_pressure_anchor != "consistent")
+    throw Error("tank: quasi_static.pressure_anchor = '" + qs_pressure_anchor + "' is not one of particle, consistent");
   require(vtu_per_revolution >= 0 && vtu_per_revolution <= 1000, "output.vtu_per_revolution",
           vtu_per_revolution, "0 to 1000");
   // The thinnest gap must hold fluid particles: between the blade tip and the baffles.
@@ -236,6 +238,7 @@ Scene from_toml(TomlScene& t) {
   t.read("quasi_static", "pressure_keep_rows", s.qs_pressure_keep_rows);
   t.read("quasi_static", "pressure_keep_distance", s.qs_pressure_keep_distance);
   t.read("quasi_static", "modes", s.qs_modes);
+  t.read("quasi_static", "pressure_anchor", s.qs_pressure_anchor);
   t.read("output", "vtu_per_revolution", s.vtu_per_revolution);
   t.finish();
   try {

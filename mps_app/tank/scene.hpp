@@ -138,6 +138,11 @@ struct Scene {
   std::string qs_pressure_keep_rows = "all";
   double qs_pressure_keep_distance = 0.0;
   int qs_modes = 0;
+  // Session 15 (FlowParams::consistent_source in the frozen march): "particle" (the default, the
+  // step as before) pins the pressure at the bulk particle and lets the all-Neumann PPE's
+  // inconsistent part leave through it; "consistent" shifts the source so nothing does (a second
+  // pressure solve a step), which removes the near-uniform pressure modes that grow at theta = 1.
+  std::string qs_pressure_anchor = "particle";
   // [output]
   int vtu_per_revolution = 4;  // VTU frames per revolution, 0 = none
 

@@ -220,3 +220,18 @@ TEST(TankScene, PressureAnchorIsOneOfThreeAndTheMovingRuns) {
   const std::string qs = refusal("[solver]\nmode = \"quasi_static\"\npressure_anchor = \"consistent\"\n");
   EXPECT_NE(qs.find("moving run"), std::string::npos) << qs;
 }
+
+// Session 15: quasi_static.pressure_anchor, "particle" by default (the step as before) or
+// "consistent" (the frozen step's PPE source made consistent); another value is refused naming
+// the key, and the moving run's solver.pressure_anchor points the quasi-static run to it.
+TEST(TankScene, QuasiStaticPressureAnchorIsReadAndRefusedWithItsKey) {
+  EXPECT_EQ(tank::Scene{}.qs_pressure_anchor, "particle");
+  EXPECT_EQ(tank::parse_scene("[quasi_static]\npressure_anchor = \"consistent\"\n", "t.toml").qs_pressure_anchor,
+            "consistent");
+  for (const char* a : {"fixed_point", "mean", ""}) {
+    const std::string bad = refusal(std::string("[quasi_static]\npressure_anchor = \"") + a + "\"\n");
+    EXPECT_NE(bad.find("quasi_static.pressure_anchor"), std::string::npos) << a << ": " << bad;
+  }
+  const std::string qs = refusal("[solver]\nmode = \"quasi_static\"\npressure_anchor = \"consistent\"\n");
+  EXPECT_NE(qs.find("quasi_static.pressure_anchor"), std::string::npos) << qs;
+}
