@@ -75,3 +75,41 @@ TEST(FrozenConsistent, StirredBoxConvergesAtThetaOneWithTheConsistentSource) {
   // The shift changes the step, not its fixed point (on this box's regular lattice).
   EXPECT_LT((with.fixed - without.fixed).norm(), 1e-6 * without.fixed.norm());
 }
+
+// The table of docs/history/tank-log.md (session 15; run with --gtest_also_run_disabled_tests
+// --gtest_filter='*ThetaTable*'): for theta -> 1, with and without the consistent source, the
+// eigenvalue of J nearest 1, the direct fixed point's mid-gap swirl (by the rim speed) and
+// |s*| / |c|, and the Anderson steps (depth 20 and 60, on J) to a residual of 1e-6 |c|.
+TEST(FrozenConsistent, DISABLED_StirredBoxThetaTable) {
+  std::printf("consistent,theta,eig_near_1_re,eig_near_1_im,swirl,fixed_over_c,steps_depth20,error_depth20,"
+              "steps_depth60,error_depth60\n");
+  for (bool consistent : {false, true})
+    for (double theta : {0.99, 0.995, 0.998, 0.999, 0.9995, 0.9999, 1.0}) {
+      StirredBox box(10, 1.6);
+      box.fp.pressure_keep = theta;
+      box.fp.consistent_source = consistent;
+      const auto [J, c] = frozen_cases::jacobian(box);
+      const auto n = J.rows();
+      const Eigen::VectorXd fixed = (Eigen::MatrixXd::Identity(n, n) - J).partialPivLu().solve(c);
+      const Eigen::VectorXcd eig = J.eigenvalues();
+      Eigen::Index near = 0;
+      for (Eigen::Index i = 1; i < n; ++i)
+        if (std::abs(eig[i] - 1.0) < std::abs(eig[near] - 1.0)) near = i;
+      std::printf("%d,%.4f,%.6f,%.6f,%.4f,%.1f", consistent, theta, eig[near].real(), eig[near].imag(),
+                  frozen_cases::mid_gap_swirl(box, fixed), fixed.norm() / c.norm());
+      for (int depth : {20, 60}) {
+        flow::AndersonParams ap;
+        ap.depth = depth;
+        flow::Anderson aa(static_cast<std::size_t>(n), ap);
+        std::vector<double> x(static_cast<std::size_t>(n), 0.0);
+        int k = 1;
+        for (; k <= 600; ++k) {
+          const Eigen::VectorXd g = J * Eigen::Map<const Eigen::VectorXd>(x.data(), n) + c;
+          x = aa.next(x, std::vector<double>(g.data(), g.data() + g.size()));
+          if (aa.residual() < 1e-6 * c.norm()) break;
+        }
+        std::printf(",%d,%.2e", std::min(k, 600), (Eigen::Map<const Eigen::VectorXd>(x.data(), n) - fixed).norm() / fixed.norm());
+      }
+      std::printf("\n");
+    }
+}
