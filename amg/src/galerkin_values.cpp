@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "galerkin_values_natural.hpp"
+#include "galerkin_values_rows.hpp"
 #include "level_values_row.hpp"
 #include "pamg/vector_ops.hpp"
 #include "parallel.hpp"
@@ -41,76 +43,6 @@ bool level_values(const CsrView& a, std::span<float> val32, std::span<double> in
 
 namespace {
 
-// The smoother's blocks as the fused pass reads them: each block's place in the forward sweep
-// (restricted_upper()'s rank) and its colour. False when they are not blocks of `rows` rows
-// without lines (a line sweep has no restricted upper part).
-struct BlockOrder {
-  index_t br = 0;
-  std::vector<index_t> rank, color;
-};
-
-bool block_order(const SmootherBlocks& sb, index_t rows, BlockOrder& o) {
-  const index_t br = sb.block_rows;
-  if (br < 1 || sb.has_lines()) return false;
-  const index_t nb = (rows + br - 1) / br;
-  if (static_cast<index_t>(sb.blocks.size()) != nb || sb.color_ptr.size() < 2) return false;
-  o.br = br;
-  o.rank.assign(static_cast<std::size_t>(nb), 0);
-  o.color.assign(static_cast<std::size_t>(nb), 0);
-  for (index_t q = 0; q < nb; ++q) o.rank[sb.blocks[q]] = q;
-  for (std::size_t c = 0; c + 1 < sb.color_ptr.size(); ++c)
-    for (index_t q = sb.color_ptr[c]; q < sb.color_ptr[c + 1]; ++q)
-      o.color[sb.blocks[q]] = static_cast<index_t>(c);
-  return true;
-}
-
-// Row i couples no other block of its own colour.
-// With ranges: row i's first sweep range (first_sweep_ranges) stored there too.
-inline bool row_keeps_colours(const offset_t* rp, const index_t* col, index_t i,
-                              const BlockOrder& o, std::uint32_t* ranges) {
-  const index_t bi = i / o.br, lo = bi * o.br;
-  bool ok = true;
-  FirstRange range(rp[i]);
-  for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
-    const index_t j = col[k];
-    bool later;
-    if (j >= lo && j - lo < o.br) {
-      later = j > i;
-    } else {
-      later = o.rank[j / o.br] > o.rank[bi];
-      ok &= o.color[j / o.br] != o.color[bi];
-    }
-    if (j != i && !later) range.add(k);
-  }
-  if (ranges != nullptr) range.store(ranges, i);
-  return ok;
-}
-
-// validate()'s checks of row i's columns (its pointers already checked: validate_pointers):
-// in 0..cols-1 and increasing. Without branches: the rows are short and almost always valid.
-inline bool columns_valid(const offset_t* rp, const index_t* col, index_t i, std::uint32_t cols) {
-  const offset_t b = rp[i], e = rp[i + 1];
-  if (b == e) return false;  // no diagonal
-  int bad = 0;  // an int OR: a reduction the compiler vectorizes
-  for (offset_t k = b + 1; k < e; ++k) bad |= col[k] <= col[k - 1];
-  return bad == 0 && static_cast<std::uint32_t>(col[b]) < cols &&
-         static_cast<std::uint32_t>(col[e - 1]) < cols;
-}
-
-// validate()'s checks of row i's entries (its pointers already checked: validate_pointers).
-inline bool row_entries_valid(const CsrView& a, index_t i) {
-  index_t prev = -1;
-  bool ok = false;  // a positive diagonal seen
-  for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k) {
-    const index_t j = a.col[k];
-    const double v = a.val[k];
-    if (j <= prev || j >= a.cols || !std::isfinite(v)) return false;
-    ok |= j == i && v > 0;
-    prev = j;
-  }
-  return ok;
-}
-
 // Where a thread writes its restricted upper entries: the first thread (the first aggregates
 // under a static schedule) into the result itself, the others into their own arrays, copied
 // after their place is known.
@@ -133,7 +65,7 @@ ValuesPass values_pass(const CsrView& a, std::span<const index_t> aggregate,
                        bool try_pattern, CsrMatrix& coarse, std::span<unsigned char> changed,
                        std::span<float> val32, std::span<double> inv_diag,
                        const SmootherBlocks* blocks, RestrictedUpper* upper,
-                       HugeVector<std::uint32_t>* ranges) {
+                       HugeVector<std::uint32_t>* ranges, NaturalLayout* natural) {
   ValuesPass out;
   const index_t nc = static_cast<index_t>(members_ptr.size()) - 1;
   if (!try_pattern || coarse.rows != nc || changed.size() != static_cast<std::size_t>(nc)) {
@@ -159,6 +91,34 @@ ValuesPass values_pass(const CsrView& a, std::span<const index_t> aggregate,
   BlockOrder order;
   const bool fuse = blocks != nullptr && upper != nullptr && block_order(*blocks, a.rows, order);
   const bool single = v32 != nullptr;
+  // The natural order and the layout it needs: serial (as the region below at this size).
+  const bool serial = nc <= kParallelRows || omp_get_max_threads() == 1;
+  NaturalLayout* layout = check && natural != nullptr && serial &&
+                                  coarse.nnz() <= std::numeric_limits<std::int32_t>::max()
+                              ? natural
+                              : nullptr;
+  if (layout != nullptr && layout->rows == a.rows && layout->coarse_rows == nc &&
+      layout->pos.size() == static_cast<std::size_t>(a.nnz()) && layout->fused == fuse &&
+      layout->single == single) {
+    if (fuse && ranges != nullptr) ranges->resize(2 * static_cast<std::size_t>(a.rows));
+    if (natural_values_pass(a, aggregate.data(), coarse, changed.data(), v32, inv_diag.data(),
+                            fuse ? &order : nullptr, fuse ? upper : nullptr,
+                            fuse && ranges != nullptr ? ranges->data() : nullptr, *layout, out))
+      return out;
+  }
+  // Made again by this pass, for the next.
+  std::int32_t* rec_pos = nullptr;
+  offset_t* rec_start = nullptr;
+  index_t* rec_count = nullptr;
+  if (layout != nullptr) {
+    layout->clear();
+    layout->pos.assign(static_cast<std::size_t>(a.nnz()), -1);
+    layout->ustart.assign(static_cast<std::size_t>(a.rows), 0);
+    layout->ucount.assign(static_cast<std::size_t>(a.rows), 0);
+    rec_pos = layout->pos.data();
+    rec_start = layout->ustart.data();
+    rec_count = layout->ucount.data();
+  }
   if (fuse) {
     // Cleared, not freed: the last step's capacity (with n/16 headroom) takes this step's.
     const std::size_t keep = upper->col.size() + upper->col.size() / 16;
@@ -230,6 +190,7 @@ ValuesPass values_pass(const CsrView& a, std::span<const index_t> aggregate,
         // own over the row that the one below then finds in cache; the values' finiteness in
         // the float test (when there is one, else below) and the diagonal's sign at the diagonal.
         [[maybe_unused]] bool positive_diag = false, finite = true;
+        [[maybe_unused]] const std::size_t row_upper = ucol.size();
         if constexpr (check) {
           if (!columns_valid(rp, col, i, cols)) {
             valid = false;
@@ -284,6 +245,14 @@ ValuesPass values_pass(const CsrView& a, std::span<const index_t> aggregate,
           // predictable, and the mispredictions were a large part of the pass.
           cval[p] += v;
           hit[p - cs] = 1;
+          if constexpr (check)
+            if (rec_pos != nullptr) rec_pos[k] = static_cast<std::int32_t>(p);
+        }
+        if constexpr (check) {
+          if (rec_start != nullptr) {
+            rec_start[i] = static_cast<offset_t>(row_upper);
+            rec_count[i] = static_cast<index_t>(ucol.size() - row_upper);
+          }
         }
         fits = fits && row_fits;
         if constexpr (check) valid = valid && finite && positive_diag;
@@ -332,6 +301,13 @@ ValuesPass values_pass(const CsrView& a, std::span<const index_t> aggregate,
   // A value that is not finite fails the float test too: then (and only then) the values are
   // checked exactly (a float test fails for large finite values as well).
   out.rows_valid = valid && (fits || !check || v32 == nullptr || all_finite(a.val));
+  if (layout != nullptr && out.pattern_held && out.rows_valid && (!fuse || out.upper_built)) {
+    layout->rows = a.rows;
+    layout->coarse_rows = nc;
+    layout->fused = fuse;
+    layout->single = single;
+    if (fuse) layout->urp.assign(upper->row_ptr.begin(), upper->row_ptr.end());
+  }
   return out;
 }
 
@@ -342,11 +318,12 @@ ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
                            bool try_pattern, CsrMatrix& coarse, std::span<unsigned char> changed,
                            std::span<float> val32, std::span<double> inv_diag,
                            const SmootherBlocks* blocks, RestrictedUpper* upper,
-                           HugeVector<std::uint32_t>* ranges, bool check) {
+                           HugeVector<std::uint32_t>* ranges, bool check,
+                           NaturalLayout* natural) {
   return check ? values_pass<true>(a, aggregate, members_ptr, members, try_pattern, coarse,
-                                   changed, val32, inv_diag, blocks, upper, ranges)
+                                   changed, val32, inv_diag, blocks, upper, ranges, natural)
                : values_pass<false>(a, aggregate, members_ptr, members, try_pattern, coarse,
-                                    changed, val32, inv_diag, blocks, upper, ranges);
+                                    changed, val32, inv_diag, blocks, upper, ranges, nullptr);
 }
 
 void aggregate_members(const Aggregates& agg, std::vector<index_t>& ptr,

@@ -31,6 +31,24 @@ struct ValuesPass {
   bool rows_valid = true;
 };
 
+// What level 0's pass needs to read the fine rows in their natural order (0..n-1) instead of
+// aggregate by aggregate (galerkin_values_natural.cpp; on the dam break's matrix 1.3 ms less of
+// a 3 ms pass, docs/history/solver-log.md "Session 15: ... (order15)"): made by a pass in
+// aggregate order on these aggregates, for the next one. The dam break's fine pattern holds from
+// step to step in nearly every row, so that the positions stay right; each one is checked as it
+// is used (a stale one costs a search in its coarse row), the upper part's by each row's count.
+struct NaturalLayout {
+  index_t rows = -1;         // the fine rows it was made for; -1: none (Hierarchy::remap clears
+  index_t coarse_rows = -1;  // it when the aggregates change)
+  bool fused = false;        // the restricted upper part was made too (ustart, ucount, urp)
+  bool single = false;       // ... in single precision
+  std::vector<std::int32_t> pos;  // per fine entry: its term's position in coarse.val, or -1
+  std::vector<offset_t> ustart;   // per fine row: its first entry in the restricted upper part
+  std::vector<index_t> ucount;    // ... and how many it has
+  std::vector<offset_t> urp;      // the upper part's row pointers
+  void clear() { rows = coarse_rows = -1; }
+};
+
 // One pass over the fine level `a`, aggregate by aggregate (members_ptr/members: Level's, of
 // `aggregate`): for every row its 1/a_ii into inv_diag (a.rows entries) and, unless val32 is
 // empty, its values in single precision into val32 (a.nnz() entries); with try_pattern, the
@@ -51,13 +69,20 @@ struct ValuesPass {
 // and after validate_pointers(a)): the pass also validates each row's entries as it reads them
 // (ValuesPass::rows_valid), so that a matrix handed over is read once, not once to validate and
 // once for its values (Hierarchy::remap).
+// natural (with check only, else ignored): the layout of the natural order. When it was made for
+// this level (rows, coarse rows, upper part), the pass reads the rows in natural order, the same
+// sums in the same order (each coarse entry from its member rows in increasing order, as the
+// members are, then by column), so everything written is what the aggregate order writes; when
+// it was not, or a row's upper count differs from the layout's, the pass runs in aggregate order
+// and (serial, every coarse row held) makes the layout for the next call.
 ValuesPass galerkin_values(const CsrView& a, std::span<const index_t> aggregate,
                            std::span<const index_t> members_ptr, std::span<const index_t> members,
                            bool try_pattern, CsrMatrix& coarse, std::span<unsigned char> changed,
                            std::span<float> val32, std::span<double> inv_diag,
                            const SmootherBlocks* blocks = nullptr,
                            RestrictedUpper* upper = nullptr,
-                           HugeVector<std::uint32_t>* ranges = nullptr, bool check = false);
+                           HugeVector<std::uint32_t>* ranges = nullptr, bool check = false,
+                           NaturalLayout* natural = nullptr);
 
 // The same for a level without a coarser one (the coarsest): 1/a_ii and the float copy; returns
 // whether every value fits a float.

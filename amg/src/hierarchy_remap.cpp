@@ -2,6 +2,7 @@
 // appeared or disappeared (particles crossing the free surface of a dam break), so that a time
 // step pays the Galerkin sums and the coarse factorisation but not the pairing.
 #include <algorithm>
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -130,6 +131,7 @@ bool Hierarchy::remap_matrix(const CsrView& a, std::span<const index_t> old_row,
   bool same_rows = a.rows == old_rows;  // this level's rows are the old ones, in order
   for (index_t i = 0; same_rows && i < a.rows; ++i) same_rows = old_row[i] == i;
   Level& fine = levels_[0];
+  if (!same_rows && natural_ != nullptr) natural_->clear();  // level 0's aggregates change
   // Validates A; the symmetry test only when HierarchyParams::symmetry leaves it to us (the
   // dam break says symmetric: its PPE is by construction). Without the test, A is validated
   // into the spare matrix in the same pass (detail::validate_into), swapped in below: one read
@@ -179,6 +181,10 @@ bool Hierarchy::remap_matrix(const CsrView& a, std::span<const index_t> old_row,
   // the last step's coarse pattern renumbered as the coarse rows were, then one pass over the
   // level for its float copy, 1/a_ii and the coarse values in place on that pattern; the coarse
   // rows whose pattern changed are then rebuilt alone (galerkin_patch.hpp).
+  auto natural_layout = [&] {
+    if (natural_ == nullptr) natural_ = std::make_shared<detail::NaturalLayout>();
+    return natural_.get();
+  };
   auto values = [&](Level& l, const CsrView& m) {
     l.inv_diag.resize(static_cast<std::size_t>(m.rows));
     l.val32.resize(single ? static_cast<std::size_t>(m.nnz()) : 0);
@@ -222,7 +228,8 @@ bool Hierarchy::remap_matrix(const CsrView& a, std::span<const index_t> old_row,
     const detail::ValuesPass pass = detail::galerkin_values(
         view, l.to_coarse.aggregate, l.members_ptr, l.members, try_pattern, c.a, changed,
         l.val32, l.inv_diag, fuse ? &parts->blocks[k] : nullptr,
-        fuse ? &parts->upper[k] : nullptr, fuse ? &parts->first_ranges[k] : nullptr, check);
+        fuse ? &parts->upper[k] : nullptr, fuse ? &parts->first_ranges[k] : nullptr, check,
+        check ? natural_layout() : nullptr);
     if (check) {
       if (!pass.rows_valid) {
         std::swap(c.a.val, coarse_values_spare_);

@@ -18,7 +18,8 @@ namespace pamg {
 
 struct KCycleParts;  // cycle_kernels.hpp
 namespace detail {
-struct FinestValues;  // private (amg/src/level_values_row.hpp)
+struct FinestValues;   // private (amg/src/level_values_row.hpp)
+struct NaturalLayout;  // private (amg/src/galerkin_values.hpp)
 }
 
 struct Level {
@@ -124,6 +125,10 @@ class Hierarchy {
   // remap() of a matrix handed over: level 1's values before level 0's checked pass overwrote
   // them, swapped back when the new matrix is refused (the hierarchy is then as it was).
   std::vector<double> coarse_values_spare_;
+  // remap() of a matrix handed over: what level 0's values pass needs to read the rows in their
+  // natural order (galerkin_values.hpp, NaturalLayout), made by the pass before; cleared when
+  // level 0's aggregates change.
+  std::shared_ptr<detail::NaturalLayout> natural_;
   std::unique_ptr<DirectSolver> coarse_;
   bool symmetric_ = false;
   HierarchyInfo info_;
