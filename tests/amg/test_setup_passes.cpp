@@ -214,12 +214,14 @@ void expect_same_finest_values(const pamg::Hierarchy& got, const pamg::Hierarchy
   ASSERT_EQ(g.inv_diag.size(), w.inv_diag.size()) << what;
   // memcmp only on non-empty arrays: an empty vector's data() may be null (UBSan refuses it).
   const std::size_t inv_bytes = w.inv_diag.size() * sizeof(double);
-  if (inv_bytes > 0)
+  if (inv_bytes > 0) {  // braces: EXPECT_EQ is an if/else inside (-Wdangling-else)
     EXPECT_EQ(std::memcmp(g.inv_diag.data(), w.inv_diag.data(), inv_bytes), 0) << what;
+  }
   ASSERT_EQ(g.val32.size(), w.val32.size()) << what;
-  if (!w.val32.empty())
+  if (!w.val32.empty()) {
     EXPECT_EQ(std::memcmp(g.val32.data(), w.val32.data(), w.val32.size() * sizeof(float)), 0)
         << what;
+  }
 }
 
 }  // namespace
