@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -125,11 +126,20 @@ TEST(SetupPasses, SolverValidatesOnceAndStillRejectsBadInput) {
   const pamg::CsrMatrix a = pamg::gallery::poisson2d(30, 30);
   pamg::Params params;
   params.preconditioner = pamg::PrecondKind::pa_amg;  // 900 rows: `auto` would not set it up
-  pamg::Solver s(a.view(), params);
-  double validate_seconds = -1;
-  for (const auto& ph : s.hierarchy_info().setup_profile)
-    if (ph.name == "validate") validate_seconds = ph.seconds;
-  EXPECT_GE(validate_seconds, 0.0);
+  // The fastest of five setups: an empty phase can still be charged a descheduling of a few ms on
+  // a loaded machine (session 15's sanitizer stage read 3.7 ms once), never five times in a row.
+  double validate_seconds = 1e9;
+  for (int round = 0; round < 5; ++round) {
+    pamg::Solver s(a.view(), params);
+    bool found = false;
+    for (const auto& ph : s.hierarchy_info().setup_profile)
+      if (ph.name == "validate") {
+        found = true;
+        EXPECT_GE(ph.seconds, 0.0);
+        validate_seconds = std::min(validate_seconds, ph.seconds);
+      }
+    EXPECT_TRUE(found);
+  }
   EXPECT_LT(validate_seconds, 1e-4);  // a phase with no pass in it
   pamg::CsrMatrix bad = a;
   bad.val[bad.row_ptr[5]] = std::nan("");
