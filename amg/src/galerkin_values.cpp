@@ -218,15 +218,7 @@ ValuesPass values_pass(const CsrView& a, std::span<const index_t> aggregate,
               }
             }
           } else if (fuse) {  // relaxed after row i: later in its block, or a later block
-            bool later;
-            if (j >= lo && j - lo < br) {
-              later = j > i;
-            } else {
-              const index_t bj = j / br;
-              later = rank[bj] > rank[bi];
-              colours &= color[bj] != color[bi];
-            }
-            if (later) {
+            if (relaxed_after(i, j, lo, br, bi, rank, color, colours)) {
               ucol.push_back(j);
               (single ? uval32.push_back(-static_cast<float>(v)) : uval.push_back(-v));
             } else {

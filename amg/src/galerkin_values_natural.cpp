@@ -100,15 +100,7 @@ bool natural_values_pass(const CsrView& a, const index_t* agg, CsrMatrix& coarse
           }
         }
       } else if (fuse) {
-        bool later;
-        if (j >= lo && j - lo < br) {
-          later = j > i;
-        } else {
-          const index_t bj = j / br;
-          later = rank[bj] > rank[bi];
-          colours &= color[bj] != color[bi];
-        }
-        if (later) {
+        if (relaxed_after(i, j, lo, br, bi, rank, color, colours)) {
           if (u < u_end) {
             ucol[u] = j;
             (single ? uval32[u] = -static_cast<float>(v) : uval[u] = -v);

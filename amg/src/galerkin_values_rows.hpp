@@ -35,6 +35,17 @@ inline bool block_order(const SmootherBlocks& sb, index_t rows, BlockOrder& o) {
   return true;
 }
 
+// Whether entry (i, j) is relaxed after row i in the forward block sweep (restricted_upper()'s
+// upper part): later in row i's own block [lo, lo + br), or a block of a later rank. A coupling to
+// another block of row i's colour clears `colours` (raw arrays: the fused passes' hot loops).
+inline bool relaxed_after(index_t i, index_t j, index_t lo, index_t br, index_t bi,
+                          const index_t* rank, const index_t* color, bool& colours) {
+  if (j >= lo && j - lo < br) return j > i;
+  const index_t bj = j / br;
+  colours &= color[bj] != color[bi];
+  return rank[bj] > rank[bi];
+}
+
 // Row i couples no other block of its own colour.
 // With ranges: row i's first sweep range (first_sweep_ranges) stored there too.
 inline bool row_keeps_colours(const offset_t* rp, const index_t* col, index_t i,
@@ -44,13 +55,7 @@ inline bool row_keeps_colours(const offset_t* rp, const index_t* col, index_t i,
   FirstRange range(rp[i]);
   for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
     const index_t j = col[k];
-    bool later;
-    if (j >= lo && j - lo < o.br) {
-      later = j > i;
-    } else {
-      later = o.rank[j / o.br] > o.rank[bi];
-      ok &= o.color[j / o.br] != o.color[bi];
-    }
+    const bool later = relaxed_after(i, j, lo, o.br, bi, o.rank.data(), o.color.data(), ok);
     if (j != i && !later) range.add(k);
   }
   if (ranges != nullptr) range.store(ranges, i);
