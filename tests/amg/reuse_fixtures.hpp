@@ -147,4 +147,14 @@ inline pamg::CsrMatrix changed_pattern(const pamg::CsrMatrix& a) {
 }
 
 
+// D a D with d_i = 1 + by (i mod period): new values on a's pattern, still symmetric (the
+// values a time step changes while the aggregates may stay).
+inline pamg::CsrMatrix rescaled(const pamg::CsrMatrix& a, double by, index_t period) {
+  pamg::CsrMatrix m = a;
+  auto d = [&](index_t i) { return 1.0 + by * static_cast<double>(i % period); };
+  for (index_t i = 0; i < m.rows; ++i)
+    for (auto q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q) m.val[q] *= d(i) * d(m.col[q]);
+  return m;
+}
+
 }  // namespace pamg::testing

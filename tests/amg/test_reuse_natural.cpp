@@ -22,15 +22,6 @@ namespace {
 using pamg::index_t;
 using namespace pamg::testing;
 
-// D a D with d_i = 1 + by (i mod 5): new values on a's pattern, still symmetric.
-pamg::CsrMatrix rescaled(const pamg::CsrMatrix& a, double by) {
-  pamg::CsrMatrix m = a;
-  auto d = [&](index_t i) { return 1.0 + by * static_cast<double>(i % 5); };
-  for (index_t i = 0; i < m.rows; ++i)
-    for (auto q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q) m.val[q] *= d(i) * d(m.col[q]);
-  return m;
-}
-
 // a with every 89th row's coupling to the next row moved to the row two after it (where it has
 // none): other columns in as many entries, so that the kept positions are stale but their count
 // is not.
@@ -62,7 +53,7 @@ std::vector<pamg::CsrMatrix> steps(const pamg::CsrMatrix& a) {
   const pamg::CsrMatrix moved = moved_couplings(a), changed = changed_pattern(a);
   const pamg::CsrMatrix* pattern[] = {&a, &a, &moved, &moved, &changed, &changed, &changed, &a, &a};
   std::vector<pamg::CsrMatrix> out;
-  for (int s = 0; s < 9; ++s) out.push_back(rescaled(*pattern[s], 1e-3 * (s + 1)));
+  for (int s = 0; s < 9; ++s) out.push_back(rescaled(*pattern[s], 1e-3 * (s + 1), 5));
   EXPECT_EQ(moved.nnz(), a.nnz());
   EXPECT_NE(moved.col, a.col);
   return out;

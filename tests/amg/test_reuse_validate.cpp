@@ -22,21 +22,14 @@
 #include "pamg/gallery.hpp"
 #include "pamg/hierarchy.hpp"
 #include "problems.hpp"
+#include "reuse_fixtures.hpp"
 
 namespace {
 
 using pamg::index_t;
 
 using pamg::testing::identity_map;
-
-// D a D with d_i = 1 + by (i mod 7): new values, still symmetric.
-pamg::CsrMatrix scaled(const pamg::CsrMatrix& a, double by) {
-  pamg::CsrMatrix m = a;
-  auto d = [&](index_t i) { return 1.0 + by * static_cast<double>(i % 7); };
-  for (index_t i = 0; i < m.rows; ++i)
-    for (auto q = m.row_ptr[i]; q < m.row_ptr[i + 1]; ++q) m.val[q] *= d(i) * d(m.col[q]);
-  return m;
-}
+using pamg::testing::rescaled;
 
 void expect_same_levels(const pamg::Hierarchy& x, const pamg::Hierarchy& y, const char* when) {
   ASSERT_EQ(x.num_levels(), y.num_levels()) << when;
@@ -89,7 +82,7 @@ TEST(ReuseValidate, SpareMatrixRemapIsTheCopyRemapAndRejectsBadMatrices) {
   };
   // Valid matrices alternate with bad ones, so that each buffer is the target of both.
   for (int step = 0; step < 8; ++step) {
-    const pamg::CsrMatrix next = scaled(a, 1e-3 * (step + 1));
+    const pamg::CsrMatrix next = rescaled(a, 1e-3 * (step + 1), 7);
     ASSERT_TRUE(h.remap(next.view(), id));
     ASSERT_TRUE(ref.remap(next.view(), id));
     expect_same_levels(h, ref, "after a valid matrix");
@@ -153,7 +146,7 @@ TEST(ReuseValidate, HandedOverMatrixIsCheckedInTheValuesPassAndRestoredWhenBad) 
     expect_same_levels(h, ref, when.c_str());  // as it was
   };
   for (std::size_t step = 0; step < corrupt.size(); ++step) {
-    const pamg::CsrMatrix next = scaled(a, 1e-3 * static_cast<double>(step + 1));
+    const pamg::CsrMatrix next = rescaled(a, 1e-3 * static_cast<double>(step + 1), 7);
     pamg::CsrMatrix bad = next;
     corrupt[step](bad);
     if (step == 0) refuse(bad, "right after the setup");
@@ -190,7 +183,7 @@ TEST(ReuseValidate, BackendUpdateTakingTheMatrixOverSolvesAsTheCopy) {
     ASSERT_TRUE(backend->solve(b, x).converged);
   }
   for (int step = 0; step < 3; ++step) {
-    const pamg::CsrMatrix next = scaled(a, 2e-3 * (step + 1));
+    const pamg::CsrMatrix next = rescaled(a, 2e-3 * (step + 1), 7);
     pamg::CsrMatrix bad = next;
     bad.val[bad.row_ptr[33]] = std::nan("");
     EXPECT_THROW(moved->update(std::move(bad), id), pamg::Error);
@@ -218,7 +211,7 @@ TEST(ReuseValidate, HandedOverMatrixIsCheckedAtTwoThreads) {
   pamg::Hierarchy h(a.view(), given), ref(a.view(), given);
   ASSERT_GT(h.level(1).a.rows, 50000);
   const std::vector<index_t> id = identity_map(a.rows);
-  const pamg::CsrMatrix next = scaled(a, 1e-3);
+  const pamg::CsrMatrix next = rescaled(a, 1e-3, 7);
   for (const index_t row : {index_t{17}, a.rows - 17}) {  // near either end of the aggregates
     pamg::CsrMatrix bad = next;
     bad.col[bad.row_ptr[row] + 1] = a.cols + 3;
