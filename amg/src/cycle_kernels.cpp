@@ -35,8 +35,10 @@ void huge_page_free(void* p) noexcept { std::free(p); }
 
 double RestrictedUpper::bytes() const {
   const double value_bytes = val32.empty() ? sizeof(double) : sizeof(float);
-  return static_cast<double>(nnz()) * (value_bytes + sizeof(index_t)) +
-         static_cast<double>(row_ptr.size()) * sizeof(offset_t);
+  const double col_bytes = col16.empty() ? sizeof(index_t) : sizeof(std::int16_t);
+  return static_cast<double>(nnz()) * (value_bytes + col_bytes) +
+         static_cast<double>(row_ptr.size()) * sizeof(offset_t) +
+         static_cast<double>(base.size()) * sizeof(index_t);
 }
 
 // restricted_upper(): restricted_upper.cpp.
@@ -46,9 +48,17 @@ namespace {
 template <class V>
 void restrict_impl(const RestrictedUpper& ru, const V* val, const double* x, double* rc) {
   const offset_t* rp = ru.row_ptr.data();
-  const index_t* col = ru.col.data();
   const index_t nc = ru.rows;
   // Parallel as the fine level's loops (the columns are fine rows): parallel.hpp.
+  if (!ru.col16.empty()) {  // row c's columns relative to base[c]: x from there
+    const std::int16_t* col16 = ru.col16.data();
+    const index_t* base = ru.base.data();
+#pragma omp parallel for schedule(static) if (ru.cols > detail::kParallelRows)
+    for (index_t c = 0; c < nc; ++c)
+      rc[c] = detail::row_sum<false>(0.0, val, col16, x + base[c], rp[c], rp[c + 1]);
+    return;
+  }
+  const index_t* col = ru.col.data();
 #pragma omp parallel for schedule(static) if (ru.cols > detail::kParallelRows)
   for (index_t c = 0; c < nc; ++c) {
     rc[c] = detail::row_sum<false>(0.0, val, col, x, rp[c], rp[c + 1]);

@@ -87,7 +87,7 @@ KCycle::KCycle(Hierarchy& h, const CycleParams& p, KCycleParts&& parts) : h_(h),
             first_ranges_[k] = std::move(parts.first_ranges[k]);
           first_ranges_[k].resize(2 * static_cast<std::size_t>(l.a.rows));
           upper_[k] = restricted_upper(l.a.view(), l.val32, blocks_[k], l.members_ptr, l.members,
-                                       first_ranges_[k]);
+                                       first_ranges_[k], true);
         }
       } else if (p.pre_smooth == 1) {  // lines: fused where they run in the rows' order
         const Level& l = h.level(k);
@@ -123,6 +123,14 @@ KCycleParts KCycle::release_parts() {
   parts.blocks = std::move(blocks_);
   parts.upper = std::move(upper_);
   parts.upper_built.assign(parts.upper.size(), 0);
+  // The remap's values pass writes full columns (galerkin_values.cpp) into storage of the
+  // upper parts' size: compact columns become that capacity (untouched, no pages).
+  for (RestrictedUpper& u : parts.upper) {
+    if (u.col16.empty()) continue;
+    u.col.resize(u.col16.size());
+    u.col16 = {};
+    u.base = {};
+  }
   parts.first_ranges = std::move(first_ranges_);  // storage: rewritten before it is taken back
   parts.lines_absent.assign(parts.blocks.size(), 0);
   if (p_.line_smoother.value_or(false))

@@ -29,6 +29,12 @@ constexpr std::uint64_t kPlain = std::uint64_t{1} << 63;    // plain_diagonal fo
 constexpr std::uint64_t kRounded = std::uint64_t{1} << 62;  // plain, its a_ii not a float
 constexpr std::uint64_t kMember = std::uint64_t{1} << 61;   // in an aggregate
 constexpr std::uint64_t kFlags = kPlain | kRounded | kMember;
+// Compact columns: a member's distance from its aggregate's first member in the bits from
+// kOffShift (15 bits), its place below them; a later column lies within kNear of its row.
+// Then every column is within 2 kNear + 1 < 2^15 of the base (compact only below 2^44 entries).
+constexpr int kOffShift = 44;
+constexpr std::uint64_t kPlaceBits = (std::uint64_t{1} << kOffShift) - 1;
+constexpr index_t kNear = 16383;
 
 std::uint32_t plain_diagonal(const index_t* c, offset_t len, index_t i, index_t lo, index_t br) {
   if (len <= 0 || len >= static_cast<offset_t>(kPlainNone)) return kPlainNone;
@@ -43,12 +49,14 @@ std::uint32_t plain_diagonal(const index_t* c, offset_t len, index_t i, index_t 
   return static_cast<std::uint32_t>(below);
 }
 
-// A plain row's later entries: the columns as they are, the values negated (-U). One loop, not
-// std::copy_n and a loop: a call per row of ~6 entries cost more than the copy.
-template <class V>
-void copy_negated(const index_t* col, const V* val, offset_t run, index_t* out_col, V* out_val) {
+// A plain row's later entries: the columns less base (0, or the aggregate's first member for
+// compact columns), the values negated (-U). One loop, not std::copy_n and a loop: a call per
+// row of ~6 entries cost more than the copy.
+template <class C, class V>
+void copy_negated(const index_t* col, const V* val, offset_t run, index_t base, C* out_col,
+                  V* out_val) {
   for (offset_t q = 0; q < run; ++q) {
-    out_col[q] = col[q];
+    out_col[q] = static_cast<C>(col[q] - base);
     out_val[q] = -val[q];
   }
 }
@@ -58,7 +66,7 @@ void copy_negated(const index_t* col, const V* val, offset_t run, index_t* out_c
 RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
                                  const SmootherBlocks& sb, std::span<const index_t> members_ptr,
                                  std::span<const index_t> members,
-                                 std::span<std::uint32_t> first_ranges) {
+                                 std::span<std::uint32_t> first_ranges, bool compact_columns) {
   if (members_ptr.empty()) throw Error("restricted_upper: no aggregates");
   if (!first_ranges.empty() && first_ranges.size() != 2 * static_cast<std::size_t>(a.rows))
     throw Error("restricted_upper: the first-sweep ranges do not match the matrix");
@@ -96,13 +104,16 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
   std::uint32_t* place = ranges != nullptr ? ranges + 1 : own_place.data();
   std::uint32_t* round_bits = ranges != nullptr ? ranges : own_rounding.data();
   const std::size_t stride = ranges != nullptr ? 2 : 1;
-#pragma omp parallel for schedule(static) if (parallel)
+  bool compact = compact_columns && a.nnz() + n < static_cast<offset_t>(kPlaceBits);
+  bool near = compact;  // every later column within kNear of its row
+#pragma omp parallel for schedule(static) reduction(&& : near) if (parallel)
   for (index_t i = 0; i < n; ++i) {
     const detail::SweepOrder::Row row = order.row(i);
     const offset_t b = rp[i], e = rp[i + 1];
     const std::uint32_t at = plain_diagonal(col + b, e - b, i, row.lo, order.block_rows());
     if (at != kPlainNone) {
       const offset_t d = b + at;
+      near = near && (d + 1 == e || col[e - 1] - i <= kNear);  // its last column is its farthest
       const double r = diagonal_rounding(i, d);
       place[stride * i] = at;  // with ranges: the range's end
       if (r != 0)
@@ -124,6 +135,7 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
         count += single && a.val[k] != static_cast<double>(val32[k]) ? 1 : 0;
       } else if (order.later(row, j)) {
         ++count;
+        near = near && j - i <= kNear && i - j <= kNear;
       } else {
         range.add(k);
       }
@@ -135,18 +147,32 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
   ru.rows = nc;
   ru.cols = a.cols;
   ru.row_ptr.assign(static_cast<std::size_t>(nc) + 1, 0);
+  compact = compact && near;
+  // With compact columns asked for and possible, every place lies below kOffShift's bits (the
+  // rows' offsets above them), whether or not a member further on turns compact off.
+  const std::uint64_t place_bits = compact ? kPlaceBits : ~kFlags;
+  if (compact) ru.base.resize(static_cast<std::size_t>(nc));
   std::uint64_t at = 0;
   for (index_t c = 0; c < nc; ++c) {
+    // Members in increasing order (Hierarchy::finish_aggregates): the first is the smallest.
+    const index_t first = members_ptr[c] < members_ptr[c + 1] ? members[members_ptr[c]] : 0;
+    if (compact) ru.base[c] = first;
     for (index_t m = members_ptr[c]; m < members_ptr[c + 1]; ++m) {
       const std::uint64_t s = start[members[m]];
-      start[members[m]] = at | (s & kFlags) | kMember;
+      const index_t off = members[m] - first;
+      compact = compact && 0 <= off && off <= kNear + 1;
+      const std::uint64_t off_bits = compact ? static_cast<std::uint64_t>(off) << kOffShift : 0;
+      start[members[m]] = at | off_bits | (s & kFlags) | kMember;
       at += s & ~kFlags;
     }
     ru.row_ptr[c + 1] = static_cast<offset_t>(at);
   }
-  ru.col.resize(at);
+  if (!compact) ru.base = {};  // a member too far from its first: the columns in full
+  (compact ? ru.col16.resize(at) : ru.col.resize(at));
   (single ? ru.val32.resize(at) : ru.val.resize(at));
+  // Written row by row in the copy pass below, in full or less the row's aggregate's base.
   index_t* out_col = ru.col.data();
+  std::int16_t* out_col16 = ru.col16.data();
   double* out_val = ru.val.data();
   float* out_val32 = ru.val32.data();
 #pragma omp parallel for schedule(static) if (parallel)
@@ -159,31 +185,44 @@ RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
       if (ranges != nullptr) ranges[2 * static_cast<std::size_t>(i)] = 0;  // the range's start
     }
     if ((s & kMember) == 0) continue;
-    offset_t e = static_cast<offset_t>(s & ~kFlags);
+    offset_t e = static_cast<offset_t>(s & place_bits);
+    // Compact: the columns less base, the row's aggregate's first member.
+    const index_t base = compact ? i - static_cast<index_t>((s & ~kFlags) >> kOffShift) : 0;
+    auto put_col = [&](offset_t at_e, index_t j) {
+      if (compact)
+        out_col16[at_e] = static_cast<std::int16_t>(j - base);
+      else
+        out_col[at_e] = j;
+    };
     if ((s & kPlain) != 0) {  // the rounding of the diagonal, then the run after it
       const offset_t d = rp[i] + place[stride * i];
       if (rounded) {
-        out_col[e] = i;
+        put_col(e, i);
         out_val32[e++] = r;
       }
       const offset_t run = rp[i + 1] - d - 1;
-      if (single)
-        copy_negated(col + d + 1, val32.data() + d + 1, run, out_col + e, out_val32 + e);
+      const index_t* from = col + d + 1;
+      if (single && compact)
+        copy_negated(from, val32.data() + d + 1, run, base, out_col16 + e, out_val32 + e);
+      else if (single)
+        copy_negated(from, val32.data() + d + 1, run, 0, out_col + e, out_val32 + e);
+      else if (compact)
+        copy_negated(from, a.val.data() + d + 1, run, base, out_col16 + e, out_val + e);
       else
-        copy_negated(col + d + 1, a.val.data() + d + 1, run, out_col + e, out_val + e);
+        copy_negated(from, a.val.data() + d + 1, run, 0, out_col + e, out_val + e);
       continue;
     }
     const detail::SweepOrder::Row row = order.row(i);
     for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
       if (col[k] == i) {  // never later than itself; kept only for its rounding
         if (const double d = diagonal_rounding(i, k); d != 0) {
-          out_col[e] = i;
+          put_col(e, i);
           out_val32[e++] = static_cast<float>(d);
         }
         continue;
       }
       if (!order.later(row, col[k])) continue;
-      out_col[e] = col[k];
+      put_col(e, col[k]);
       if (single)
         out_val32[e] = -val32[k];
       else

@@ -10,9 +10,10 @@
 
 namespace pamg::detail {
 
-// V: the type the values are read in (double, or float for the single-precision cycle).
-template <bool Subtract, class V>
-inline double row_sum(double s, const V* val, const index_t* col, const double* x,
+// V: the type the values are read in (double, or float for the single-precision cycle); C:
+// the columns' (std::int16_t for the compact restricted upper parts, x then offset by a base).
+template <bool Subtract, class V, class C = index_t>
+inline double row_sum(double s, const V* val, const C* col, const double* x,
                       offset_t begin, offset_t end) {
   offset_t k = begin;
   for (; k + 2 <= end; k += 2) {

@@ -37,8 +37,14 @@ pamg::CsrMatrix rescaled(pamg::CsrMatrix a) {
 void expect_fresh_cycle(pamg::Hierarchy& h, pamg::KCycle& from_parts) {
   pamg::KCycle fresh(h, with_lines());
   const index_t n = h.level(0).a.rows;
-  for (int k = 0; k < h.num_levels(); ++k)
-    EXPECT_EQ(from_parts.memory_bytes(k), fresh.memory_bytes(k)) << "level " << k;
+  for (int k = 0; k < h.num_levels(); ++k) {
+    // The remap writes the upper parts with full columns, the fresh cycle with compact ones
+    // where they fit (restricted_upper, 2 bytes an entry less): the same ranges' memory, the
+    // parts' no smaller.
+    EXPECT_EQ(from_parts.memory_bytes(k) - from_parts.restricted_bytes(k),
+              fresh.memory_bytes(k) - fresh.restricted_bytes(k)) << "level " << k;
+    EXPECT_GE(from_parts.restricted_bytes(k), fresh.restricted_bytes(k)) << "level " << k;
+  }
   std::vector<double> r(n), z1(n), z2(n);
   for (index_t i = 0; i < n; ++i) r[i] = 1.0 + 0.01 * static_cast<double>(i % 13);
   from_parts.apply(r, z1);

@@ -128,8 +128,14 @@ TEST(ReuseRanges, CycleOnThePassRangesIsTheFreshCycle) {
   ASSERT_TRUE(parts.upper_built[0]);
   pamg::KCycle from_parts(h, {}, std::move(parts));
   pamg::KCycle fresh(h, {});
-  for (int k = 0; k < h.num_levels(); ++k)
-    EXPECT_EQ(from_parts.memory_bytes(k), fresh.memory_bytes(k)) << "level " << k;
+  for (int k = 0; k < h.num_levels(); ++k) {
+    // The remap writes the upper parts with full columns, the fresh cycle with compact ones
+    // where they fit (restricted_upper, 2 bytes an entry less): the same ranges' memory, the
+    // parts' no smaller.
+    EXPECT_EQ(from_parts.memory_bytes(k) - from_parts.restricted_bytes(k),
+              fresh.memory_bytes(k) - fresh.restricted_bytes(k)) << "level " << k;
+    EXPECT_GE(from_parts.restricted_bytes(k), fresh.restricted_bytes(k)) << "level " << k;
+  }
   std::vector<double> r(a.rows), z1(a.rows), z2(a.rows);
   for (index_t i = 0; i < a.rows; ++i) r[i] = 1.0 + 0.01 * (i % 13);
   from_parts.apply(r, z1);

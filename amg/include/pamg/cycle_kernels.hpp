@@ -32,17 +32,28 @@ struct RestrictedUpper {
   detail::HugeVector<index_t> col;
   detail::HugeVector<double> val;    // the aggregate's rows' entries of -U, in member order
   detail::HugeVector<float> val32;  // the values in single precision (then val is empty)
+  // Compact columns (restricted_upper with compact_columns, when every one fits): entry e of
+  // row c has column base[c] + col16[e], and col is empty. 2 bytes an entry instead of 4: on
+  // the seed 14 MB less to fault in at level 0 and to read in every restricted residual.
+  detail::HugeVector<std::int16_t> col16;
+  detail::HugeVector<index_t> base;  // per row, its first aggregate member (col16 only)
   offset_t nnz() const { return row_ptr.empty() ? 0 : row_ptr.back(); }
-  double bytes() const;  // one pass over it: values, columns, row pointers
+  index_t column(offset_t e, index_t c) const {  // entry e's column, e in row c
+    return col16.empty() ? col[e] : base[c] + col16[e];
+  }
+  double bytes() const;  // one pass over it: values, columns, row pointers (and bases)
 };
 // val32: the level's values in single precision (the sweeps read them), or empty (double).
 // members_ptr/members: the aggregates' fine rows (Level::members_ptr, Level::members).
 // first_ranges (2 a.rows entries, or empty): also writes first_sweep_ranges(a, sb) there, from
-// the same pass over the columns.
+// the same pass over the columns. compact_columns: col16 and base in place of col when every
+// column lies within 2^15 - 1 of its aggregate's first member (the K-cycle's choice; the same
+// entries, values and products bitwise).
 RestrictedUpper restricted_upper(const CsrView& a, std::span<const float> val32,
                                  const SmootherBlocks& sb, std::span<const index_t> members_ptr,
                                  std::span<const index_t> members,
-                                 std::span<std::uint32_t> first_ranges = {});
+                                 std::span<std::uint32_t> first_ranges = {},
+                                 bool compact_columns = false);
 // The parts of a K-cycle that follow the levels' patterns, handed from one cycle to the next
 // across a remap (KCycle::release_parts, Hierarchy::remap, KCycle's constructor): a time step
 // changes the fine pattern a little, so the colouring of the smoother's blocks mostly still
