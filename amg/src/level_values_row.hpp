@@ -10,6 +10,13 @@
 
 namespace pamg::detail {
 
+// Whether v is 0 or a normal float far from the float range's ends: a level keeps its float
+// copy (val32) only when every value is.
+inline bool fits_float(double v) {
+  const double m = std::abs(v);
+  return m == 0.0 || (m >= 1e-30 && m <= 1e30);
+}
+
 // Row i's 1/a_ii into inv[i] (0 when the row has no diagonal entry) and, unless v32 is null, its
 // values as floats into v32; false when a value is neither 0 nor a normal float: then the level
 // keeps the double cycle rather than overflowing or flushing entries to zero.
@@ -20,8 +27,7 @@ inline bool level_row_values(const offset_t* rp, const index_t* col, const doubl
   for (offset_t k = rp[i]; k < rp[i + 1]; ++k) {
     if (col[k] == i) inv[i] = 1.0 / val[k];
     if (v32 != nullptr) {
-      const double v = std::abs(val[k]);
-      fits &= v == 0.0 || (v >= 1e-30 && v <= 1e30);
+      fits &= fits_float(val[k]);
       v32[k] = static_cast<float>(val[k]);
     }
   }

@@ -48,10 +48,11 @@ void check_shape(const CsrView& a, const CsrRequirements& need) {
 }
 
 // Whether row i is well formed under need. With Stats, also its diagonal value and its largest
-// |a_ij| (diag, big; meaningful when the row is well formed).
+// |a_ij| (diag, big; meaningful when the row is well formed) and, with v32, its values as
+// floats and whether they all fit (level_row_values' rule) in the same loop.
 template <bool Stats>
 bool row_ok(const CsrView& a, const CsrRequirements& need, index_t i, offset_t nnz,
-            double& diag, double& big) {
+            double& diag, double& big, float* v32 = nullptr, bool* fits = nullptr) {
   const offset_t b = a.row_ptr[i], e = a.row_ptr[i + 1];
   // 0 <= b as well: a negative start with b <= e would read before the arrays (found by
   // fuzz_csr; the row before it, which decreases, is reported only after the loop).
@@ -65,6 +66,10 @@ bool row_ok(const CsrView& a, const CsrRequirements& need, index_t i, offset_t n
     if constexpr (Stats) {
       if (j == i) diag = v;
       big = std::max(big, std::abs(v));
+      if (v32 != nullptr) {
+        *fits &= detail::fits_float(v);
+        v32[k] = static_cast<float>(v);
+      }
     }
   }
   if (need.no_empty_rows && b == e) ok = false;
@@ -113,7 +118,9 @@ bool row_ok(const CsrView& a, const CsrRequirements& need, index_t i, offset_t n
 // reported, never read outside its arrays. With Check and inv (v32 optional), each validated
 // row's 1/a_ii and float copy as Hierarchy::finish_level makes them, while the row is in cache
 // (fits: every value fits a float). Returns the first bad row (a.rows when none).
-template <bool Check>
+// Clamp false: every row's pointers are known to lie in order within [0, nnz]
+// (pointers_in_order), so rows not yet validated are read without clamping.
+template <bool Check, bool Clamp = true>
 index_t survey_pass(const CsrView& a, bool test_symmetry, double rel_tol,
                     detail::MatrixSurvey& out, double* inv = nullptr, float* v32 = nullptr,
                     bool* fits_float = nullptr) {
@@ -122,10 +129,13 @@ index_t survey_pass(const CsrView& a, bool test_symmetry, double rel_tol,
   const offset_t* rp = a.row_ptr.data();
   const index_t* col = a.col.data();
   const double* val = a.val.data();
-  auto begin_of = [&](index_t j) { return std::clamp<offset_t>(rp[j], 0, nnz); };
-  auto end_of = [&](index_t j) { return std::clamp<offset_t>(rp[j + 1], begin_of(j), nnz); };
-  auto close = [&](offset_t x, offset_t y) {
-    return std::abs(val[x] - val[y]) <= rel_tol * std::max(std::abs(val[x]), std::abs(val[y]));
+  auto begin_of = [&](index_t j) { return Clamp ? std::clamp<offset_t>(rp[j], 0, nnz) : rp[j]; };
+  auto end_of = [&](index_t j) {
+    return Clamp ? std::clamp<offset_t>(rp[j + 1], begin_of(j), nnz) : rp[j + 1];
+  };
+  auto close = [&](offset_t x, offset_t y) {  // equal values (the common case) first
+    const double u = val[x], w = val[y];
+    return u == w || std::abs(u - w) <= rel_tol * std::max(std::abs(u), std::abs(w));
   };
   // Every cursor is set before it is read: no zero fill, and huge pages (an 8 MB std::vector at
   // 10^6 rows took 1 954 page faults, the solver_checks phase's all).
@@ -157,7 +167,8 @@ index_t survey_pass(const CsrView& a, bool test_symmetry, double rel_tol,
     for (index_t i = lo; i < hi; ++i) {
       if constexpr (Check) {
         double d = 0.0, big = 0.0;
-        if (!row_ok<true>(a, need, i, nnz, d, big)) {
+        // The float copy in the validation's loop; 1/a_ii below (as level_row_values).
+        if (!row_ok<true>(a, need, i, nnz, d, big, v32, &fits)) {
           first_bad = std::min(first_bad, i);
           sym = false;
           break;  // the pass is lost: the rows after it need no check
@@ -166,7 +177,7 @@ index_t survey_pass(const CsrView& a, bool test_symmetry, double rel_tol,
         diag_hi = std::max(diag_hi, d);
         row_lo = std::min(row_lo, big);
         row_hi = std::max(row_hi, big);
-        if (inv != nullptr) fits = detail::level_row_values(rp, col, val, i, inv, v32) && fits;
+        if (inv != nullptr) inv[i] = 1.0 / d;  // the row's diagonal, present and positive
       }
       if (!sym) {
         if constexpr (Check) continue;
@@ -219,6 +230,18 @@ index_t survey_pass(const CsrView& a, bool test_symmetry, double rel_tol,
   return first_bad;
 }
 
+// Whether every row's pointers lie in order within [0, nnz] (one read of the row pointers,
+// about 1 ms at 10^6 rows): then the survey's symmetry walk reads rows ahead of the validation
+// without clamping their pointers (about 2 of the survey's 7 SpMV-equivalents were its
+// per-entry bounds; session 16).
+bool pointers_in_order(const CsrView& a) {
+  const offset_t nnz = a.row_ptr[a.rows];
+  bool ok = 0 <= nnz;
+  for (index_t i = 0; i < a.rows; ++i)
+    ok &= (0 <= a.row_ptr[i]) & (a.row_ptr[i] <= a.row_ptr[i + 1]);
+  return ok;
+}
+
 }  // namespace
 
 void validate(const CsrView& a, const CsrRequirements& need) {
@@ -259,7 +282,10 @@ bool is_symmetric(const CsrView& a, double rel_tol) {
   // binary search and counted against the lower entries across ranges: equal counts, each
   // found mirror distinct, so none is missing. The answer does not depend on the split.
   detail::MatrixSurvey s;
-  survey_pass<false>(a, true, rel_tol, s);
+  if (a.row_ptr.size() == static_cast<std::size_t>(a.rows) + 1 && pointers_in_order(a))
+    survey_pass<false, false>(a, true, rel_tol, s);
+  else
+    survey_pass<false>(a, true, rel_tol, s);
   return s.symmetric;
 }
 
@@ -309,7 +335,9 @@ MatrixSurvey survey_matrix(const CsrView& a, bool test_symmetry, FinestValues* v
     v32 = values->single ? values->val32.data() : nullptr;
   }
   bool fits = true;
-  const index_t first_bad = survey_pass<true>(a, test_symmetry, 1e-12, s, inv, v32, &fits);
+  const index_t first_bad =
+      pointers_in_order(a) ? survey_pass<true, false>(a, test_symmetry, 1e-12, s, inv, v32, &fits)
+                           : survey_pass<true>(a, test_symmetry, 1e-12, s, inv, v32, &fits);
   if (first_bad < a.rows) throw_row_problem(a, need, first_bad);
   if (values != nullptr) {
     if (!fits) values->val32.clear();
