@@ -18,10 +18,12 @@ namespace {
 constexpr double hierarchy_per_nonzero = 19.5;
 constexpr double hierarchy_per_row = 45.0;
 // The K-cycle's restricted upper parts (P^T U, the fused residual's operators, built with the
-// cycle and held beside the hierarchy): counted in memory_bytes since this round; 5.5 bytes per
-// nonzero of A on the seed's 10^6 MPS matrix (72.0 MB: memory_bytes 297.6 -> 369.6 MB), 4.9 and
-// 5.1 on the 5-point and 7-point Poisson matrices at 10^6 (24.5 and 35.1 MB).
-constexpr double cycle_restricted_per_nonzero = 5.5;
+// cycle and held beside the hierarchy): 5.5 bytes per nonzero of A on the seed's 10^6 MPS matrix
+// with 4-byte columns (72.0 MB: memory_bytes 297.6 -> 369.6 MB), 4.9 and 5.1 on the 5-point and
+// 7-point Poisson matrices at 10^6 (24.5 and 35.1 MB). With compact 2-byte columns (session 16,
+// where every column fits, as on pamg-gen's orders) the seed's memory_bytes fell 380.9 -> 365.0
+// MB: 4.3 bytes per nonzero (the Poisson matrices not measured again).
+constexpr double cycle_restricted_per_nonzero = 4.3;
 // The setup's workspace above A + the hierarchy (matching, Galerkin sums): 7.2-8.8 bytes per
 // nonzero on the three.
 constexpr double setup_workspace_per_nonzero = 8.5;
@@ -71,7 +73,7 @@ MemoryEstimate estimate_solve_memory(const MatrixFileInfo& file, std::string_vie
     // it; otherwise the caller's A and the hierarchy's copy coexist.
     setup = (move_matrix ? 0.0 : csr) + hierarchy + setup_workspace_per_nonzero * nnz;
     solve = hierarchy + vectors + (move_matrix ? 0.0 : csr);
-    e.basis = "PA-AMG hierarchy 19.5 B/nonzero + 45 B/row, the cycle's P^T U 5.5 B/nonzero, setup "
+    e.basis = "PA-AMG hierarchy 19.5 B/nonzero + 45 B/row, the cycle's P^T U 4.3 B/nonzero, setup "
               "workspace 8.5 B/nonzero (measured)";
   } else if (backend == "none") {
     setup = csr;

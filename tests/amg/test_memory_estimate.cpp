@@ -22,7 +22,7 @@ TEST(MemoryEstimate, MovedMatrixIsNotCountedBesideTheHierarchy) {
   const pamg::MemoryEstimate moved = pamg::estimate_solve_memory(f, "pa-amg", 1, true);
   const pamg::MemoryEstimate kept = pamg::estimate_solve_memory(f, "pa-amg", 1, false);
   ASSERT_TRUE(moved.known && kept.known);
-  // The cycle's restricted upper parts are in the model (5.5 bytes per nonzero, measured).
+  // The cycle's restricted upper parts are in the model (4.3 bytes per nonzero, measured).
   EXPECT_NE(moved.basis.find("P^T U"), std::string::npos);
   const std::uint64_t csr = 8ull * (9998244 + 1) + 12ull * 131565172;
   EXPECT_NEAR(static_cast<double>(moved.matrix_bytes), static_cast<double>(csr), 1.0);
@@ -31,8 +31,8 @@ TEST(MemoryEstimate, MovedMatrixIsNotCountedBesideTheHierarchy) {
   EXPECT_NEAR(static_cast<double>(kept.solve_bytes - moved.solve_bytes), static_cast<double>(csr), 1.0);
   // Moved in, the peak of a 10^7 run (hierarchy + workspace or + the Krylov vectors) is below
   // CSR + hierarchy (1.659 + 2.975 GB measured, docs/io.md, before the cycle's P^T U was
-  // counted; with it, 5.5 bytes per nonzero more); kept, it is above.
-  const double csr_and_hierarchy = 4.634e9 + 5.5 * 131565172;
+  // counted; with it, 4.3 bytes per nonzero more with compact columns); kept, it is above.
+  const double csr_and_hierarchy = 4.634e9 + 4.3 * 131565172;
   EXPECT_LT(moved.peak_bytes, csr_and_hierarchy);
   EXPECT_GT(kept.peak_bytes, csr_and_hierarchy);
 }
