@@ -136,6 +136,8 @@ TEST(ReuseRanges, CycleOnThePassRangesIsTheFreshCycle) {
               fresh.memory_bytes(k) - fresh.restricted_bytes(k)) << "level " << k;
     EXPECT_GE(from_parts.restricted_bytes(k), fresh.restricted_bytes(k)) << "level " << k;
   }
+  // The fresh cycle's level 0 has compact columns (a grid's columns lie near their rows).
+  EXPECT_GT(from_parts.restricted_bytes(0), fresh.restricted_bytes(0));
   std::vector<double> r(a.rows), z1(a.rows), z2(a.rows);
   for (index_t i = 0; i < a.rows; ++i) r[i] = 1.0 + 0.01 * (i % 13);
   from_parts.apply(r, z1);
