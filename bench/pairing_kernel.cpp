@@ -3,7 +3,8 @@
 // called as Hierarchy::build calls it (plain pairing, or quality pairing with its row sums, on
 // the level matrix and then on the pair matrix), best of --repeats calls, process CPU and wall
 // time per call, nanoseconds per entry of the matrix paired, and a hash of the aggregates, so
-// that two binaries (or two thread counts) can be compared for identical aggregates.
+// that two binaries (or two thread counts) can be compared for identical aggregates; likewise
+// each pass's Galerkin product (best of --repeats, a hash of its pattern and value bits).
 //   OMP_NUM_THREADS=2 pamg-bench-pairing --matrix seed.petsc --kinds pairwise,quality
 //       --threads 1,2 --repeats 5
 #include <malloc.h>
@@ -43,6 +44,23 @@ double wall_now() {
 }
 
 std::uint64_t hash(const pamg::Aggregates& a) { return pamg::aggregates_hash(a); }
+
+// FNV-1a of a coarse matrix's row pointers, columns and value bits: two binaries' Galerkin
+// products compared bitwise.
+std::uint64_t hash(const pamg::CsrMatrix& m) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* p, std::size_t bytes) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t k = 0; k < bytes; ++k) {
+      h ^= b[k];
+      h *= 1099511628211ull;
+    }
+  };
+  mix(m.row_ptr.data(), m.row_ptr.size() * sizeof(pamg::offset_t));
+  mix(m.col.data(), m.col.size() * sizeof(pamg::index_t));
+  mix(m.val.data(), m.val.size() * sizeof(double));
+  return h;
+}
 
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
@@ -162,15 +180,36 @@ int main(int argc, char** argv) {
             // The blocks Hierarchy::build pairs the pass in (coarse levels: pairing_block_rows).
             pamg::AggregationParams q = p;
             if (k > 0) q.block_rows = pamg::pairing_block_rows(view.rows, p.block_rows);
+            // A level's first quality pass makes the row sums in its own scan, as
+            // Hierarchy::build calls it; checked against symmetric_row_sums bitwise.
+            std::vector<double> fused;
             const Timing tm = best_of(
                 repeats,
                 [&] {
+                  if (quality && first)
+                    return pamg::quality_aggregation_with_sums(view, q, true, fused);
                   return quality ? pamg::quality_aggregation(view, q, first, true, sums)
                                  : pamg::pairwise_aggregation(view, q, first, true);
                 },
                 agg);
+            if (quality && first &&
+                (fused.size() != sums.size() ||
+                 std::memcmp(fused.data(), sums.data(), sums.size() * sizeof(double)) != 0))
+              throw pamg::Error("the pass's row sums differ from symmetric_row_sums");
             report(kind.c_str(), t, k, pass, view, tm, agg);
-            pamg::CsrMatrix next = pamg::galerkin(view, agg);
+            pamg::CsrMatrix next;
+            Timing tg;
+            for (int r = 0; r < repeats; ++r) {
+              const double c0 = cpu_now(), w0 = wall_now();
+              next = pamg::galerkin(view, agg);
+              tg.cpu = std::min(tg.cpu, cpu_now() - c0);
+              tg.wall = std::min(tg.wall, wall_now() - w0);
+            }
+            std::printf("%-9s t=%d level %d galerkin %d  rows %9d nnz %10lld  cpu %.4f s wall %.4f s"
+                        "  %.2f ns/entry (cpu)  hash %016" PRIx64 "\n",
+                        kind.c_str(), t, k, pass, next.rows, static_cast<long long>(next.nnz()),
+                        tg.cpu, tg.wall, 1e9 * tg.cpu / static_cast<double>(view.nnz()),
+                        hash(next));
             if (quality && first) sums = pamg::aggregate_sums(agg, sums);
             pairs = std::move(next);
             view = pairs.view();

@@ -44,59 +44,8 @@ inline void insertion_sort(index_t* sc, double* sv, offset_t n) {
   }
 }
 
-#if defined(__SSE2__)
-// Rank sort of a scratch row of n <= 4 Vectors columns (distinct: one entry per coarse column)
-// into out_col/out_val: each entry's place is the number of smaller columns, counted four at a
-// time without branches. sc must have room for 4 Vectors entries (the tail is overwritten). The
-// insertion sort's loop exits are mispredicted on particle matrices (the seed's fine -> pairs
-// product: 1.4 of a coarse row's 10.7 entries move, 4.2 places in all); this sort has no
-// branch on the data (log, "Session 12: the Galerkin kernel", for the times).
-template <int Vectors>
-inline void rank_sort(index_t* sc, const double* sv, offset_t n, index_t* out_col,
-                      double* out_val) {
-  for (offset_t p = n; p < 4 * Vectors; ++p) sc[p] = INT32_MAX;
-  __m128i r[Vectors];
-  for (int q = 0; q < Vectors; ++q)
-    r[q] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sc + 4 * q));
-  for (offset_t p = 0; p < n; ++p) {
-    const __m128i b = _mm_set1_epi32(sc[p]);
-    __m128i c = _mm_cmplt_epi32(r[0], b);
-    for (int q = 1; q < Vectors; ++q) c = _mm_add_epi32(c, _mm_cmplt_epi32(r[q], b));
-    c = _mm_add_epi32(c, _mm_shuffle_epi32(c, 0x4e));
-    c = _mm_add_epi32(c, _mm_shuffle_epi32(c, 0xb1));
-    const int rank = -_mm_cvtsi128_si32(c);  // each lane's compare is 0 or -1
-    out_col[rank] = sc[p];
-    out_val[rank] = sv[p];
-  }
-}
-#endif
-
-// Sorts the scratch row (n entries, room for n + kSortPad) by column; returns where the sorted
-// row is: (sc, sv) itself or (oc, ov), which hold kRankSortMax entries. Rank sort on the rows of
-// particle matrices only (Ranks, as build_rows' Selects: use_selects): on grid stencils the
-// rows are short and nearly sorted and the insertion sort's branches are learnt (the rank sort
-// was not faster there in a first, not clean, comparison; not measured further).
 constexpr offset_t kRankSortMax = 32, kSortPad = 32;
-constexpr index_t kPrefetchRows = 16;  // build_rows' prefetch distance, in coarse rows
-template <bool Ranks>
-inline std::pair<const index_t*, const double*> sort_row(index_t* sc, double* sv, offset_t n,
-                                                         index_t* oc, double* ov) {
-#if defined(__SSE2__)
-  if constexpr (Ranks) {
-    if (n <= 16) {
-      rank_sort<4>(sc, sv, n, oc, ov);
-      return {oc, ov};
-    }
-    if (n <= kRankSortMax) {
-      rank_sort<8>(sc, sv, n, oc, ov);
-      return {oc, ov};
-    }
-  }
-#endif
-  (void)oc, (void)ov;
-  insertion_sort(sc, sv, n);
-  return {sc, sv};
-}
+constexpr index_t kPrefetchRows = 16;  // the prefetch distance of both kernels, in coarse rows
 
 // Coarse rows [begin, end) appended to col/val, each sorted by column; their lengths go to
 // len[ic]. where[J] is the position of coarse column J in col if J is in the current row; any
@@ -104,13 +53,12 @@ inline std::pair<const index_t*, const double*> sort_row(index_t* sc, double* sv
 // to -1 once per call, not per row. A row's entries are summed in fine-row, then fine-column
 // order whichever thread builds it: the coarse matrix does not depend on the thread count.
 //
-// Each row is built in a small scratch row (L1-resident), then sorted there and appended. With
-// Selects, without branches: whether a fine entry starts a coarse entry or adds to one is a coin
-// toss on particle matrices, and as a branch it cost a misprediction every other entry (the
-// fine -> pairs product of the seed's 10^6 matrix: 0.112 s with the branch, 0.095 s with
-// selects). On grid stencils the branch is learnt, and the selects' extra stores cost more
-// (2D 5-point: 0.024 s against 0.033 s; 3D 7-point 0.030 against 0.038): see use_selects.
-template <bool Selects, class ColArray, class ValArray>
+// Each row is built in a small scratch row (L1-resident), then sorted there (insertion sort)
+// and appended. For grid stencils (use_dense): their rows are short and nearly sorted, and
+// whether a fine entry starts a coarse entry is a branch the predictor learns there (2D
+// 5-point: 0.024 s against 0.033 s for the selects of session 12; build_rows_dense took twice
+// this kernel's time on the 2D 5-point pair product, session 16).
+template <class ColArray, class ValArray>
 void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index_t>& ptr,
                 const std::vector<index_t>& members, index_t begin, index_t end,
                 std::vector<offset_t>& where_array, ColArray& col, ValArray& val, offset_t* len) {
@@ -125,8 +73,6 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
   offset_t* where = where_array.data();
   thread_local std::vector<index_t> scratch_col;
   thread_local std::vector<double> scratch_val;
-  index_t oc[kRankSortMax];  // the sorted row (sort_row)
-  double ov[kRankSortMax];
   for (index_t ic = begin; ic < end; ++ic) {
     // The fine rows of the coarse row kPrefetchRows ahead: its first member's rows follow the
     // last ones, but its partner is anywhere up to a grid line or two away, and its entries
@@ -155,7 +101,6 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
     index_t* sc = scratch_col.data();
     double* sv = scratch_val.data();
     offset_t n = 0;
-    sv[0] = 0.0;
     for (index_t m = first[ic]; m < first[ic + 1]; ++m) {
       const index_t i = member[m];
       const offset_t row_end = row_ptr[i + 1];  // a local: else reloaded after every store
@@ -163,17 +108,7 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
         const index_t jc = aggregate[fine_col[k]];
         if (jc < 0) continue;  // rows left out: rare, a predictable branch
         const offset_t w = where[jc] - row_start;
-        if constexpr (Selects) {
-          // pos = n for a new coarse column, else its place; slot n is kept at +0.0, so a new
-          // entry's sum 0.0 + a_ij is a_ij (arithmetic selects: as ternaries GCC made branches).
-          const offset_t fresh = w < 0;
-          const offset_t pos = w + fresh * (n - w);
-          where[jc] = row_start + pos;
-          sc[pos] = jc;
-          sv[pos] += fine_val[k];
-          n += fresh;
-          sv[n] = 0.0;
-        } else if (w < 0) {
+        if (w < 0) {
           where[jc] = row_start + n;
           sc[n] = jc;
           sv[n++] = fine_val[k];
@@ -182,35 +117,155 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
         }
       }
     }
-    const auto [sorted_col, sorted_val] = sort_row<Selects>(sc, sv, n, oc, ov);
-    append(col, sorted_col, static_cast<std::size_t>(n));
-    append(val, sorted_val, static_cast<std::size_t>(n));
+    insertion_sort(sc, sv, n);
+    append(col, sc, static_cast<std::size_t>(n));
+    append(val, sv, static_cast<std::size_t>(n));
     len[ic] = n;
   }
 }
 
-// Selects pay where the branch is a coin toss: on particle matrices, whose rows are long
-// (the seed's MPS 2D: 13.1 entries a row, its pair matrix 10.7, 3D 7-point's pair matrix about
-// 10, all faster with selects), not on grid stencils (5 and 7 entries, the 2D pair matrix about
-// 8, all faster with the branch). Measured so; the row length is the proxy, not the cause.
-bool use_selects(const CsrView& a) { return a.nnz() >= 10 * static_cast<offset_t>(a.rows); }
+#if defined(__SSE2__)
+// rank_sort of the columns (distinct) taking each one's value from acc, which is reset to +0.0.
+template <int Vectors>
+inline void rank_sort_cols(index_t* sc, offset_t n, index_t* out_col, double* acc,
+                           double* out_val) {
+  for (offset_t p = n; p < 4 * Vectors; ++p) sc[p] = INT32_MAX;
+  __m128i r[Vectors];
+  for (int q = 0; q < Vectors; ++q)
+    r[q] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sc + 4 * q));
+  for (offset_t p = 0; p < n; ++p) {
+    const __m128i b = _mm_set1_epi32(sc[p]);
+    __m128i c = _mm_cmplt_epi32(r[0], b);
+    for (int q = 1; q < Vectors; ++q) c = _mm_add_epi32(c, _mm_cmplt_epi32(r[q], b));
+    c = _mm_add_epi32(c, _mm_shuffle_epi32(c, 0x4e));
+    c = _mm_add_epi32(c, _mm_shuffle_epi32(c, 0xb1));
+    const int rank = -_mm_cvtsi128_si32(c);
+    out_col[rank] = sc[p];
+    out_val[rank] = acc[sc[p]];
+    acc[sc[p]] = 0.0;
+  }
+}
+#endif
 
-template <class ColArray, class ValArray>
-void build_rows_any(bool selects, const CsrView& a, const Aggregates& agg,
-                    const std::vector<index_t>& ptr, const std::vector<index_t>& members,
-                    index_t begin, index_t end, std::vector<offset_t>& where, ColArray& col,
-                    ValArray& val, offset_t* len) {
-  if (selects) build_rows<true>(a, agg, ptr, members, begin, end, where, col, val, len);
-  else build_rows<false>(a, agg, ptr, members, begin, end, where, col, val, len);
+// A thread's scratch for the rows it builds in one galerkin() call. where: build_rows' marker
+// (n entries of -1). For build_rows_dense, acc[J] the sum of coarse column J in the row being
+// built (+0.0 outside it: each row resets what it used) and tag[J] the last row that met J
+// (-1 at the call's start; each coarse row is built once in a call, so an older tag is never
+// the current row's). Kept between calls: a fresh 2-4 MB array costs a page fault per 4 KB page
+// (about 13 us each on the project's VMs), and an OpenMP worker's allocation (another malloc
+// arena) got fresh pages on every call (docs/solver.md).
+struct RowScratch {
+  std::vector<offset_t> where;
+  std::vector<index_t> tag;
+  std::vector<double> acc;
+};
+RowScratch& row_scratch(bool dense, index_t n) {
+  thread_local RowScratch s;
+  const auto size = static_cast<std::size_t>(n);
+  if (dense) {
+    s.tag.assign(size, -1);
+    if (s.acc.size() < size) s.acc.resize(size, 0.0);
+  } else {
+    s.where.assign(size, -1);
+  }
+  return s;
 }
 
-// The marker array of the calling thread, n entries of -1. Kept between calls: a fresh 2-4 MB
-// array costs a page fault per 4 KB page (about 13 us each on the project's VMs), and an OpenMP
-// worker's allocation (another malloc arena) got fresh pages on every call (docs/solver.md).
-std::vector<offset_t>& marker(index_t n) {
-  thread_local std::vector<offset_t> where;
-  where.assign(static_cast<std::size_t>(n), -1);
-  return where;
+// build_rows for particle matrices (use_dense), the same rows bitwise: each fine entry adds to
+// acc[J] of its coarse column J (slots start at +0.0, so a new entry's sum is +0.0 + a_ij, as
+// build_rows' first term), and a column met for the first time in the row (tag) is listed;
+// the list is then rank-sorted with each column's sum taken from acc and its slot reset. No
+// branch on the data per entry. The session-12 kernel kept each row's sums in a scratch row and
+// its places in a marker of 8 bytes a column (4 stores and a load for each entry, and a sort
+// carrying the values): the seed's fine -> pairs product 0.059 s CPU, 0.048-0.050 s with this;
+// pairs -> quads 0.026-0.027 s, 0.022-0.024 s (pamg-bench-pairing, best of 5, session 16).
+template <class ColArray, class ValArray>
+void build_rows_dense(const CsrView& a, const Aggregates& agg, const std::vector<index_t>& ptr,
+                      const std::vector<index_t>& members, index_t begin, index_t end,
+                      RowScratch& d, ColArray& col, ValArray& val, offset_t* len) {
+  const offset_t* row_ptr = a.row_ptr.data();
+  const index_t* fine_col = a.col.data();
+  const double* fine_val = a.val.data();
+  const index_t* aggregate = agg.aggregate.data();
+  const index_t* first = ptr.data();
+  const index_t* member = members.data();
+  index_t* tag = d.tag.data();
+  double* acc = d.acc.data();
+  thread_local std::vector<index_t> scratch_col, sorted_col;
+  thread_local std::vector<double> sorted_val;
+  for (index_t ic = begin; ic < end; ++ic) {
+    if (ic + kPrefetchRows < end)
+      for (index_t m = first[ic + kPrefetchRows]; m < first[ic + kPrefetchRows + 1]; ++m) {
+        const offset_t k0 = row_ptr[member[m]];
+        __builtin_prefetch(fine_col + k0);
+        __builtin_prefetch(fine_col + k0 + 16);
+        __builtin_prefetch(fine_val + k0);
+        __builtin_prefetch(fine_val + k0 + 8);
+        __builtin_prefetch(fine_val + k0 + 16);
+      }
+    offset_t bound = 0;
+    for (index_t m = first[ic]; m < first[ic + 1]; ++m)
+      bound += row_ptr[member[m] + 1] - row_ptr[member[m]];
+    if (static_cast<std::size_t>(bound + kSortPad) >= scratch_col.size()) {
+      scratch_col.resize(static_cast<std::size_t>(bound + kSortPad) + 1);
+      sorted_col.resize(scratch_col.size());
+      sorted_val.resize(scratch_col.size());
+    }
+    index_t* sc = scratch_col.data();
+    offset_t n = 0;
+    for (index_t m = first[ic]; m < first[ic + 1]; ++m) {
+      const index_t i = member[m];
+      const offset_t row_end = row_ptr[i + 1];
+      for (offset_t k = row_ptr[i]; k < row_end; ++k) {
+        const index_t jc = aggregate[fine_col[k]];
+        if (jc < 0) continue;
+        const index_t seen = tag[jc];
+        tag[jc] = ic;
+        sc[n] = jc;
+        n += seen != ic;
+        acc[jc] += fine_val[k];
+      }
+    }
+    index_t* oc = sorted_col.data();
+    double* ov = sorted_val.data();
+#if defined(__SSE2__)
+    if (n <= 16) rank_sort_cols<4>(sc, n, oc, acc, ov);
+    else if (n <= kRankSortMax) rank_sort_cols<8>(sc, n, oc, acc, ov);
+    else
+#endif
+    {
+      // Insertion sort: the rows of a particle matrix come nearly sorted.
+      for (offset_t p = 0; p < n; ++p) {
+        const index_t cj = sc[p];
+        offset_t q = p;
+        for (; q > 0 && oc[q - 1] > cj; --q) oc[q] = oc[q - 1];
+        oc[q] = cj;
+      }
+      for (offset_t p = 0; p < n; ++p) {
+        ov[p] = acc[oc[p]];
+        acc[oc[p]] = 0.0;
+      }
+    }
+    append(col, oc, static_cast<std::size_t>(n));
+    append(val, ov, static_cast<std::size_t>(n));
+    len[ic] = n;
+  }
+}
+
+// build_rows_dense where whether a fine entry starts a coarse entry is a coin toss: on particle
+// matrices, whose rows are long (the seed's MPS 2D: 13.1 entries a row, its pair matrix 10.7,
+// 3D 7-point's pair matrix about 10), not on grid stencils (5 and 7 entries, the 2D pair matrix
+// about 8, all faster with build_rows' branch). Measured so; the row length is the proxy, not
+// the cause.
+bool use_dense(const CsrView& a) { return a.nnz() >= 10 * static_cast<offset_t>(a.rows); }
+
+template <class ColArray, class ValArray>
+void build_rows_any(bool dense, const CsrView& a, const Aggregates& agg,
+                    const std::vector<index_t>& ptr, const std::vector<index_t>& members,
+                    index_t begin, index_t end, RowScratch& scratch, ColArray& col,
+                    ValArray& val, offset_t* len) {
+  if (dense) build_rows_dense(a, agg, ptr, members, begin, end, scratch, col, val, len);
+  else build_rows(a, agg, ptr, members, begin, end, scratch.where, col, val, len);
 }
 
 // A thread's output arrays: capacity for n entries in huge pages (detail::huge_page_alloc:
@@ -248,7 +303,7 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
     throw Error("galerkin: aggregates of " + std::to_string(agg.aggregate.size()) +
                 " rows for a matrix of " + std::to_string(a.rows));
   const index_t nc = agg.count;
-  const bool selects = use_selects(a);
+  const bool dense = use_dense(a);
   // Members of each aggregate (counting sort), so that coarse rows are built independently.
   std::vector<index_t> ptr(static_cast<std::size_t>(nc) + 1, 0), members;
   for (index_t c : agg.aggregate)
@@ -278,7 +333,7 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
   detail::reserve_large(c.col, static_cast<std::size_t>(a.nnz()));
   detail::reserve_large(c.val, c.col.capacity());
   if (nthreads == 1) {
-    build_rows_any(selects, a, agg, ptr, members, 0, nc, marker(nc), c.col, c.val, len);
+    build_rows_any(dense, a, agg, ptr, members, 0, nc, row_scratch(dense, nc), c.col, c.val, len);
     for (index_t ic = 0; ic < nc; ++ic) c.row_ptr[ic + 1] += c.row_ptr[ic];
     return c;
   }
@@ -307,11 +362,11 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
 #ifdef _OPENMP
     t = omp_get_thread_num();
 #endif
-    std::vector<offset_t>& where = marker(nc);
+    RowScratch& scratch = row_scratch(dense, nc);
     if (t == 0) {
       index_t k = 0;
       for (; k < nchunks && !taken[k].exchange(true); ++k)
-        build_rows_any(selects, a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), where,
+        build_rows_any(dense, a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), scratch,
                        c.col, c.val, len);
       front_end = k;
     } else {
@@ -320,7 +375,7 @@ CsrMatrix galerkin(const CsrView& a, const Aggregates& agg) {
       for (index_t k; (k = back.fetch_sub(1) - 1) >= 0 && !taken[k].exchange(true);) {
         owner[k] = t;
         start[k] = tcol[t]->size();
-        build_rows_any(selects, a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), where,
+        build_rows_any(dense, a, agg, ptr, members, chunk_begin(k), chunk_begin(k + 1), scratch,
                        *tcol[t], *tval[t], len);
       }
     }

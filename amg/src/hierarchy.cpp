@@ -95,11 +95,13 @@ void Hierarchy::build(std::vector<SetupPhase>& profile, detail::FinestValues* fi
     std::vector<Aggregates> passes;
     // Quality pairing: the row sums of the level's symmetric part, summed over the pairs for
     // the next pass (so that couplings to rows left out still count, as in the fine matrix).
+    // Of a symmetric level, made by the first pass's scan of the rows (no pass of their own).
     std::vector<double> row_sums;
-    if (quality) row_sums = symmetric_row_sums(view, symmetric_);
+    const bool exact_level = quality && p.aggregation.exact_quality && p.aggregation.passes > 1;
+    const bool sums_in_pass = quality && symmetric_ && !exact_level;
+    if (quality && !sums_in_pass) row_sums = symmetric_row_sums(view, symmetric_);
     std::optional<ExactQuality> exact;  // AggregationParams::exact_quality: the level's entries
-    if (quality && p.aggregation.exact_quality && p.aggregation.passes > 1)
-      exact.emplace(view, symmetric_, row_sums);
+    if (exact_level) exact.emplace(view, symmetric_, row_sums);
     for (int pass = 0; pass < p.aggregation.passes; ++pass) {
       // A coarse level's pass in four blocks where block_rows would give it fewer than three
       // (pairing_block_rows: by its rows, never the thread count), so that two threads share it.
@@ -108,8 +110,10 @@ void Hierarchy::build(std::vector<SetupPhase>& profile, detail::FinestValues* fi
       if (quality) {
         QualityLevel level;
         if (exact && pass > 0) level = exact->level(passes);
-        passes.push_back(quality_aggregation(view, agg, pass == 0, symmetric_, row_sums,
-                                             exact && pass > 0 ? &level : nullptr));
+        passes.push_back(pass == 0 && sums_in_pass
+                             ? quality_aggregation_with_sums(view, agg, true, row_sums)
+                             : quality_aggregation(view, agg, pass == 0, symmetric_, row_sums,
+                                                   exact && pass > 0 ? &level : nullptr));
         // A later exact pass that pairs little is the check at work (lines of 4 rejected).
         if (!(exact && pass > 0) &&
             passes.back().count * p.aggregation.quality_min_ratio > view.rows) {

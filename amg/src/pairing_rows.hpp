@@ -12,61 +12,97 @@
 
 #include "pamg/csr.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace pamg::detail {
 
 struct RowScan {
   double diag = 0;        // a_ii (0 when the row has none)
   bool dominant = false;  // a_ii >= delta sum_{j != i} |a_ij| (rows without off-diagonals too)
   index_t crossing = 0;   // entries above the diagonal less those below (pattern of the row)
+  double sum = 0;         // sum_j a_ij in column order (symmetric_row_sums), when asked for
 };
 
-// The dominance sum sum_{j != i} |a_ij| in column order, as the test has always added it.
-inline double off_diagonal_sum(const CsrView& a, index_t i) {
-  double off = 0;
-  for (offset_t k = a.row_ptr[i]; k < a.row_ptr[i + 1]; ++k)
-    if (a.col[k] != i) off += std::abs(a.val[k]);
-  return off;
-}
-
-// Row i of a: the three at once. The sum of |a_ij| runs in two interleaved halves (one chain of
-// dependent additions, 3 cycles an entry, was the loop's whole cost); when a_ii and delta times
-// that sum are too close for its rounding to be ruled out, the test is redone with the sum in
-// column order, so that the rows left out are exactly those of the column-order test.
-inline RowScan scan_row(const CsrView& a, index_t i, double delta) {
+// Row i (entries [begin, end) of col, val): the diagonal, the crossing step, with Dominance the
+// test and with Sum the row sum. Four entries a step in SSE2 masks: the diagonal and the counts
+// need no branch on j == i (GCC made the former ternaries branches, mispredicted once a row,
+// and the scan cost 2 ns an entry, twice a fine SpMV, session 16). The diagonal is the one
+// masked value plus zeros: exact. The sum of |a_ij| runs in four lanes; when a_ii and delta
+// times that sum are too close for its rounding to be ruled out, the test is redone with the sum
+// in column order, so that the rows left out are exactly those of the column-order test. The
+// row sum is one chain in column order: symmetric_row_sums' value bitwise.
+template <bool Dominance, bool Sum>
+inline RowScan scan_row_entries(const index_t* col, const double* val, offset_t begin,
+                                offset_t end, index_t i, double delta) {
   RowScan r;
-  double off0 = 0, off1 = 0;
-  index_t below = 0, above = 0;
-  const offset_t begin = a.row_ptr[i], end = a.row_ptr[i + 1];
   offset_t k = begin;
-  for (; k + 1 < end; k += 2) {
-    const index_t j0 = a.col[k], j1 = a.col[k + 1];
-    const double v0 = a.val[k], v1 = a.val[k + 1];
-    r.diag += j0 == i ? v0 : 0.0;
-    r.diag += j1 == i ? v1 : 0.0;
-    off0 += j0 == i ? 0.0 : std::abs(v0);
-    off1 += j1 == i ? 0.0 : std::abs(v1);
-    below += (j0 < i) + (j1 < i);
-    above += (j0 > i) + (j1 > i);
+  double off = 0;
+  index_t below = 0, above = 0;
+#if defined(__SSE2__)
+  const __m128i vi = _mm_set1_epi32(i);
+  const __m128d magnitude = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+  __m128d diag2 = _mm_setzero_pd(), off01 = _mm_setzero_pd(), off23 = _mm_setzero_pd();
+  __m128i below4 = _mm_setzero_si128(), above4 = _mm_setzero_si128();
+  for (; k + 3 < end; k += 4) {
+    const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(col + k));
+    const __m128i eq = _mm_cmpeq_epi32(c, vi);
+    below4 = _mm_sub_epi32(below4, _mm_cmplt_epi32(c, vi));
+    above4 = _mm_sub_epi32(above4, _mm_cmpgt_epi32(c, vi));
+    const __m128d eq01 = _mm_castsi128_pd(_mm_unpacklo_epi32(eq, eq));
+    const __m128d eq23 = _mm_castsi128_pd(_mm_unpackhi_epi32(eq, eq));
+    const __m128d v01 = _mm_loadu_pd(val + k), v23 = _mm_loadu_pd(val + k + 2);
+    diag2 = _mm_add_pd(diag2, _mm_and_pd(eq01, v01));
+    diag2 = _mm_add_pd(diag2, _mm_and_pd(eq23, v23));
+    if constexpr (Dominance) {
+      off01 = _mm_add_pd(off01, _mm_andnot_pd(eq01, _mm_and_pd(magnitude, v01)));
+      off23 = _mm_add_pd(off23, _mm_andnot_pd(eq23, _mm_and_pd(magnitude, v23)));
+    }
+    if constexpr (Sum) r.sum = (((r.sum + val[k]) + val[k + 1]) + val[k + 2]) + val[k + 3];
   }
-  if (k < end) {
-    const index_t j = a.col[k];
-    r.diag += j == i ? a.val[k] : 0.0;
-    off0 += j == i ? 0.0 : std::abs(a.val[k]);
+  alignas(16) index_t counts[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(counts), _mm_sub_epi32(above4, below4));
+  r.crossing = counts[0] + counts[1] + counts[2] + counts[3];
+  r.diag = _mm_cvtsd_f64(diag2) + _mm_cvtsd_f64(_mm_unpackhi_pd(diag2, diag2));
+  if constexpr (Dominance) {
+    const __m128d o = _mm_add_pd(off01, off23);
+    off = _mm_cvtsd_f64(o) + _mm_cvtsd_f64(_mm_unpackhi_pd(o, o));
+  }
+#endif
+  for (; k < end; ++k) {
+    const index_t j = col[k];
+    const double v = val[k];
+    r.diag += j == i ? v : 0.0;
+    if constexpr (Dominance) off += j == i ? 0.0 : std::abs(v);
+    if constexpr (Sum) r.sum += v;
     below += j < i;
     above += j > i;
   }
-  r.crossing = above - below;
-  // Either order of summation is within (entries - 1) 2^-53 of the exact sum, relative to the
-  // sum of |a_ij|, and the product by delta rounds once more: past 4 (entries + 2) epsilons
-  // the two orders cannot decide differently.
-  const double bound = delta * (off0 + off1);
-  const double margin =
-      4.0 * static_cast<double>(end - begin + 2) * std::numeric_limits<double>::epsilon();
-  if (std::abs(r.diag - bound) > margin * (std::abs(r.diag) + bound))
-    r.dominant = r.diag >= bound;
-  else
-    r.dominant = r.diag >= delta * off_diagonal_sum(a, i);
+  r.crossing += above - below;
+  if constexpr (Dominance) {
+    // Any order of summation is within (entries - 1) 2^-53 of the exact sum, relative to the
+    // sum of |a_ij|, and the product by delta rounds once more: past 4 (entries + 2) epsilons
+    // two orders cannot decide differently.
+    const double bound = delta * off;
+    const double margin =
+        4.0 * static_cast<double>(end - begin + 2) * std::numeric_limits<double>::epsilon();
+    if (std::abs(r.diag - bound) > margin * (std::abs(r.diag) + bound)) {
+      r.dominant = r.diag >= bound;
+    } else {
+      double column_order = 0;
+      for (offset_t q = begin; q < end; ++q)
+        if (col[q] != i) column_order += std::abs(val[q]);
+      r.dominant = r.diag >= delta * column_order;
+    }
+  }
   return r;
+}
+
+// Row i of a: the diagonal, the dominance test and the crossing step at once.
+inline RowScan scan_row(const CsrView& a, index_t i, double delta) {
+  return scan_row_entries<true, false>(a.col.data(), a.val.data(), a.row_ptr[i],
+                                       a.row_ptr[i + 1], i, delta);
 }
 
 // crossing(r) = entries (i, j) with i < r <= j; with a symmetric pattern it grows from r to

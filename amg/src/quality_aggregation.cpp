@@ -11,6 +11,10 @@
 #include "pamg/huge_vector.hpp"
 #include "parallel.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace pamg {
 
 // Napov & Notay (2012), section 4 (and AGMG's pairing). Their two-grid bound is
@@ -89,13 +93,109 @@ std::vector<double> aggregate_sums(const Aggregates& agg, std::span<const double
   return out;
 }
 
-Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, bool exclude_dominant,
-                               bool symmetric, std::span<const double> row_sums,
-                               const QualityLevel* level) {
+namespace {
+
+// What the pairing loop reads of a candidate row j, side by side (one cache line, where two
+// arrays took two): 1/a_jj where a_jj > 0, else 0 (no pair with that row), and t_j raised to 0.
+struct RowTerms {
+  double inv, t;
+};
+
+// The rows' terms and the rows left out, and the crossing steps of the block cuts (held in
+// `crossing` until the cuts are placed, as in pairwise_aggregation), in one pass over the rows;
+// with sums_out (a symmetric matrix), the row sums too, symmetric_row_sums' bitwise (its pass
+// over the matrix of its own cost about one fine SpMV on the seed's matrix).
+// std::max(t, 0.0), bitwise (-0.0 and NaN stay), without a branch: on a matrix with zero row
+// sums (MPS, Neumann) the sign of each rounded t is a coin toss, and as a branch GCC made of
+// std::max it was a third of the scan's time (session 16).
+inline double non_negative(double t) {
+#if defined(__SSE2__)
+  return _mm_cvtsd_f64(_mm_max_sd(_mm_setzero_pd(), _mm_set_sd(t)));  // 0 > t ? 0 : t
+#else
+  return std::max(t, 0.0);
+#endif
+}
+
+template <bool Dominance, bool Sums>
+void scan_rows(const CsrView& a, const CsrView& s, bool symmetric, double delta,
+               std::span<const double> row_sums, double* sums_out, bool blocked,
+               RowTerms* terms, char* marked, index_t* crossing) {
+  const index_t n = a.rows;
+  const offset_t* rp = a.row_ptr.data();
+  const index_t* col = a.col.data();
+  const double* val = a.val.data();
+  const double* given = row_sums.data();
+#pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
+  for (index_t i = 0; i < n; ++i) {
+    const detail::RowScan r =
+        detail::scan_row_entries<Dominance, Sums>(col, val, rp[i], rp[i + 1], i, delta);
+    double t;
+    if constexpr (Sums) {
+      sums_out[i] = r.sum;
+      t = r.sum;
+    } else {
+      t = given[i];
+    }
+    terms[i] = {r.diag > 0 ? 1.0 / r.diag : 0.0, non_negative(t)};
+    marked[i] = Dominance && r.dominant;
+    if (blocked) crossing[i] = symmetric ? r.crossing : detail::crossing_step(s, i);
+  }
+}
+
+// The smallest mu({i, j}) over the candidates (j, a_ij) of row i, the first in column order
+// among equals; -1 when every mu is infinite. Two candidates a step in SSE2 (the three
+// quotients of each mu were the loop's latency); each mu is pair_quality_inv's, the same
+// operations in the same order, so the choice is bitwise the scalar one's.
+index_t best_candidate(double inv_i, double t_i, const index_t* cj, const double* cv,
+                       std::size_t nc, const RowTerms* terms, double& best) {
+  constexpr double never = std::numeric_limits<double>::infinity();
+  index_t partner = -1;
+  best = never;
+  std::size_t c = 0;
+#if defined(__SSE2__)
+  alignas(16) double mu[2];
+  const __m128d vi = _mm_set1_pd(inv_i), ti = _mm_set1_pd(t_i), zero = _mm_setzero_pd();
+  const __m128d one = _mm_set1_pd(1.0), two = _mm_set1_pd(2.0), inf = _mm_set1_pd(never);
+  const __m128d ti_positive = _mm_cmpgt_pd(ti, zero);
+  for (; c + 1 < nc; c += 2) {
+    const RowTerms& r0 = terms[cj[c]];
+    const RowTerms& r1 = terms[cj[c + 1]];
+    const __m128d vj = _mm_set_pd(r1.inv, r0.inv), tj = _mm_set_pd(r1.t, r0.t);
+    const __m128d sum = _mm_add_pd(ti, tj);
+    const __m128d sum_positive = _mm_cmpgt_pd(sum, zero);
+    const __m128d divisor = _mm_or_pd(_mm_and_pd(sum_positive, sum),
+                                      _mm_andnot_pd(sum_positive, one));
+    const __m128d quotient = _mm_div_pd(_mm_mul_pd(ti, tj), divisor);
+    const __m128d harmonic =
+        _mm_and_pd(_mm_and_pd(ti_positive, _mm_cmpgt_pd(tj, zero)), quotient);
+    const __m128d denominator = _mm_sub_pd(harmonic, _mm_loadu_pd(cv + c));
+    const __m128d q = _mm_div_pd(_mm_div_pd(two, _mm_add_pd(vi, vj)), denominator);
+    const __m128d ok = _mm_and_pd(_mm_cmpgt_pd(vj, zero), _mm_cmpgt_pd(denominator, zero));
+    _mm_store_pd(mu, _mm_or_pd(_mm_and_pd(ok, q), _mm_andnot_pd(ok, inf)));
+    for (int h = 0; h < 2; ++h) {
+      const bool better = mu[h] < best;
+      best = better ? mu[h] : best;
+      partner = better ? cj[c + h] : partner;
+    }
+  }
+#endif
+  for (; c < nc; ++c) {
+    const RowTerms& r = terms[cj[c]];
+    const double m = pair_quality_inv(inv_i, r.inv, cv[c], t_i, r.t);
+    const bool better = m < best;
+    best = better ? m : best;
+    partner = better ? cj[c] : partner;
+  }
+  return partner;
+}
+
+Aggregates quality_pass(const CsrView& a, const AggregationParams& p, bool exclude_dominant,
+                        bool symmetric, std::span<const double> row_sums,
+                        const QualityLevel* level, double* sums_out) {
   const index_t n = a.rows;
   if (p.block_rows < 0) throw Error("aggregation: block_rows must be >= 0");
   if (!(p.quality_bound > 0)) throw Error("aggregation: quality_bound must be > 0");
-  if (row_sums.size() != static_cast<std::size_t>(n))
+  if (sums_out == nullptr && row_sums.size() != static_cast<std::size_t>(n))
     throw Error("quality_aggregation: " + std::to_string(row_sums.size()) +
                 " row sums for a matrix of " + std::to_string(n) + " rows");
   CsrMatrix sym_storage;
@@ -105,69 +205,75 @@ Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, boo
   Aggregates out;
   detail::assign_large(out.aggregate, n, index_t{-1});
   std::vector<char> marked = detail::large_vector<char>(n, 0);
-  // 1/a_ii where a_ii > 0, else 0 (no pair with that row): one quotient per row, not two per
-  // candidate. Every entry is written below.
-  const detail::HugeBuffer<double> inv(static_cast<std::size_t>(n));
+  // Every entry is written by the scan.
+  const detail::HugeBuffer<RowTerms> terms(static_cast<std::size_t>(n));
   // One pass over the rows for the diagonal, the rows left out (as in pairwise_aggregation:
-  // a_ii >= delta sum_j |a_ij|, and empty rows) and the crossing counts of the block cuts, held
-  // in the aggregate numbers until the cuts are placed (as in pairwise_aggregation).
+  // a_ii >= delta sum_j |a_ij|, and empty rows) and the crossing counts of the block cuts.
   const bool blocked = p.block_rows > 0 && p.block_rows < n;
   const std::span<index_t> crossing(out.aggregate);
-#pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
-  for (index_t i = 0; i < n; ++i) {
-    const detail::RowScan r = detail::scan_row(a, i, p.diagonal_dominance);
-    inv[i] = r.diag > 0 ? 1.0 / r.diag : 0.0;
-    if (exclude_dominant && r.dominant) marked[i] = 1;
-    if (blocked) crossing[i] = symmetric ? r.crossing : detail::crossing_step(s, i);
-  }
+  const double delta = p.diagonal_dominance;
+  if (exclude_dominant && sums_out)
+    scan_rows<true, true>(a, s, symmetric, delta, row_sums, sums_out, blocked, terms.data(),
+                          marked.data(), crossing.data());
+  else if (exclude_dominant)
+    scan_rows<true, false>(a, s, symmetric, delta, row_sums, sums_out, blocked, terms.data(),
+                           marked.data(), crossing.data());
+  else if (sums_out)
+    scan_rows<false, true>(a, s, symmetric, delta, row_sums, sums_out, blocked, terms.data(),
+                           marked.data(), crossing.data());
+  else
+    scan_rows<false, false>(a, s, symmetric, delta, row_sums, sums_out, blocked, terms.data(),
+                            marked.data(), crossing.data());
 
   const std::vector<index_t> starts =
       blocked ? detail::starts_from_crossing(crossing, p.block_rows) : std::vector<index_t>{0, n};
   const auto nblocks = static_cast<index_t>(starts.size()) - 1;
   std::vector<index_t> counts(static_cast<std::size_t>(nblocks) + 1, 0);
+  const offset_t* rp = s.row_ptr.data();
+  const index_t* col = s.col.data();
+  const double* val = s.val.data();
+  char* mark = marked.data();
+  index_t* aggregate = out.aggregate.data();
 #pragma omp parallel for schedule(dynamic, 1) if (nblocks > 1 && n > detail::kParallelRows)
   for (index_t b = 0; b < nblocks; ++b) {
     const index_t lo = starts[b], hi = starts[b + 1];
     const auto width = static_cast<unsigned>(hi - lo);
-    std::fill(out.aggregate.begin() + lo, out.aggregate.begin() + hi, index_t{-1});
+    std::fill(aggregate + lo, aggregate + hi, index_t{-1});
     index_t count = 0;
     std::vector<index_t> union_rows;  // level rows of i and its partner (exact quality)
-    std::vector<offset_t> candidates;  // the entries of row i that may pair
+    std::vector<index_t> cand_col;    // the candidates of row i: column and coupling
+    std::vector<double> cand_val;
     // Natural order, as AGMG: every row before i is marked, so a partner always comes after
     // i and the aggregates are numbered in the order of their first row.
     for (index_t i = lo; i < hi; ++i) {
-      if (marked[i]) continue;
+      if (mark[i]) continue;
       index_t partner = -1;
       double best = std::numeric_limits<double>::infinity();
-      const double inv_i = inv[i];
+      const double inv_i = terms[i].inv;
       if (inv_i > 0) {  // else every mu is infinite
         // The candidates first, without branches (whether a neighbour is still unmarked is a
         // coin toss): in the block, not i, unmarked, a nonzero coupling. Another block's marks
         // are never read (that block pairs meanwhile): outside the block, i's own is.
-        const offset_t begin = s.row_ptr[i], end = s.row_ptr[i + 1];
-        if (candidates.size() < static_cast<std::size_t>(end - begin))
-          candidates.resize(static_cast<std::size_t>(end - begin));
+        const offset_t begin = rp[i], end = rp[i + 1];
+        if (cand_col.size() < static_cast<std::size_t>(end - begin)) {
+          cand_col.resize(static_cast<std::size_t>(end - begin));
+          cand_val.resize(static_cast<std::size_t>(end - begin));
+        }
+        index_t* cj = cand_col.data();
+        double* cv = cand_val.data();
         std::size_t nc = 0;
         for (offset_t k = begin; k < end; ++k) {
-          const index_t j = s.col[k];
+          const index_t j = col[k];
+          const double v = val[k];
           const bool in = static_cast<unsigned>(j - lo) < width;
-          candidates[nc] = k;
-          nc += in & (j != i) & (marked[in ? j : i] == 0) & (s.val[k] != 0);
+          cj[nc] = j;
+          cv[nc] = v;
+          nc += in & (j != i) & (mark[in ? j : i] == 0) & (v != 0);
         }
-        // Then the smallest mu, the first in column order among equals.
-        const double t_i = std::max(row_sums[i], 0.0);
-        for (std::size_t c = 0; c < nc; ++c) {
-          const offset_t k = candidates[c];
-          const index_t j = s.col[k];
-          const double mu =
-              pair_quality_inv(inv_i, inv[j], s.val[k], t_i, std::max(row_sums[j], 0.0));
-          const bool better = mu < best;
-          best = better ? mu : best;
-          partner = better ? j : partner;
-        }
+        partner = best_candidate(inv_i, terms[i].t, cj, cv, nc, terms.data(), best);
       }
-      out.aggregate[i] = count;
-      marked[i] = 1;
+      aggregate[i] = count;
+      mark[i] = 1;
       // Exact check (AGMG): the partner chosen by the estimate, then the union's own mu from
       // the level's entries; rejected, i stays alone (only the best candidate is tested: one
       // dense eigenproblem per row instead of one per neighbour).
@@ -179,8 +285,8 @@ Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, boo
         if (!(level_aggregate_quality(*level, union_rows) < p.quality_bound)) partner = -1;
       }
       if (partner >= 0 && best < p.quality_bound) {
-        out.aggregate[partner] = count;
-        marked[partner] = 1;
+        aggregate[partner] = count;
+        mark[partner] = 1;
       }
       ++count;
     }
@@ -188,6 +294,20 @@ Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, boo
   }
   detail::number_block_aggregates(counts, starts, out);
   return out;
+}
+
+}  // namespace
+
+Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, bool exclude_dominant,
+                               bool symmetric, std::span<const double> row_sums,
+                               const QualityLevel* level) {
+  return quality_pass(a, p, exclude_dominant, symmetric, row_sums, level, nullptr);
+}
+
+Aggregates quality_aggregation_with_sums(const CsrView& a, const AggregationParams& p,
+                                         bool exclude_dominant, std::vector<double>& row_sums) {
+  detail::resize_large(row_sums, a.rows);
+  return quality_pass(a, p, exclude_dominant, true, {}, nullptr, row_sums.data());
 }
 
 }  // namespace pamg

@@ -78,4 +78,10 @@ Aggregates quality_aggregation(const CsrView& a, const AggregationParams& p, boo
                                bool symmetric, std::span<const double> row_sums,
                                const QualityLevel* level = nullptr);
 
+// quality_aggregation(a, p, exclude_dominant, true, symmetric_row_sums(a, true)) for a symmetric
+// A, with row_sums = symmetric_row_sums(a, true) made by the pass's own scan of the rows (one
+// pass over A fewer: about one fine SpMV on the seed's matrix). The same aggregates and sums.
+Aggregates quality_aggregation_with_sums(const CsrView& a, const AggregationParams& p,
+                                         bool exclude_dominant, std::vector<double>& row_sums);
+
 }  // namespace pamg
