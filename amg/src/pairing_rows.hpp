@@ -22,6 +22,7 @@ struct RowScan {
   double diag = 0;        // a_ii (0 when the row has none)
   bool dominant = false;  // a_ii >= delta sum_{j != i} |a_ij| (rows without off-diagonals too)
   index_t crossing = 0;   // entries above the diagonal less those below (pattern of the row)
+  index_t above = 0;      // entries above the diagonal (j > i)
   double sum = 0;         // sum_j a_ij in column order (symmetric_row_sums), when asked for
 };
 
@@ -61,9 +62,11 @@ inline RowScan scan_row_entries(const index_t* col, const double* val, offset_t 
     }
     if constexpr (Sum) r.sum = (((r.sum + val[k]) + val[k + 1]) + val[k + 2]) + val[k + 3];
   }
-  alignas(16) index_t counts[4];
+  alignas(16) index_t counts[4], above_counts[4];
   _mm_store_si128(reinterpret_cast<__m128i*>(counts), _mm_sub_epi32(above4, below4));
+  _mm_store_si128(reinterpret_cast<__m128i*>(above_counts), above4);
   r.crossing = counts[0] + counts[1] + counts[2] + counts[3];
+  r.above = above_counts[0] + above_counts[1] + above_counts[2] + above_counts[3];
   r.diag = _mm_cvtsd_f64(diag2) + _mm_cvtsd_f64(_mm_unpackhi_pd(diag2, diag2));
   if constexpr (Dominance) {
     const __m128d o = _mm_add_pd(off01, off23);
@@ -80,6 +83,7 @@ inline RowScan scan_row_entries(const index_t* col, const double* val, offset_t 
     above += j > i;
   }
   r.crossing += above - below;
+  r.above += above;
   if constexpr (Dominance) {
     // Any order of summation is within (entries - 1) 2^-53 of the exact sum, relative to the
     // sum of |a_ij|, and the product by delta rounds once more: past 4 (entries + 2) epsilons
@@ -114,6 +118,14 @@ inline index_t crossing_step(const CsrView& s, index_t r) {
     above += s.col[k] > r;
   }
   return above - below;
+}
+
+// The entries of row r of s not above the diagonal (j <= r): those before the first j > r, the
+// rows being sorted (a well-formed CSR matrix, csr.hpp).
+inline index_t entries_not_above(const CsrView& s, index_t r) {
+  index_t count = 0;
+  for (offset_t k = s.row_ptr[r]; k < s.row_ptr[r + 1]; ++k) count += s.col[k] <= r;
+  return count;
 }
 
 // The cuts of pairing_block_starts from step[r] = crossing_step(s, r) (the array is summed in

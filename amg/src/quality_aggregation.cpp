@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "block_numbering.hpp"
@@ -95,16 +96,6 @@ std::vector<double> aggregate_sums(const Aggregates& agg, std::span<const double
 
 namespace {
 
-// What the pairing loop reads of a candidate row j, side by side (one cache line, where two
-// arrays took two): 1/a_jj where a_jj > 0, else 0 (no pair with that row), and t_j raised to 0.
-struct RowTerms {
-  double inv, t;
-};
-
-// The rows' terms and the rows left out, and the crossing steps of the block cuts (held in
-// `crossing` until the cuts are placed, as in pairwise_aggregation), in one pass over the rows;
-// with sums_out (a symmetric matrix), the row sums too, symmetric_row_sums' bitwise (its pass
-// over the matrix of its own cost about one fine SpMV on the seed's matrix).
 // std::max(t, 0.0), bitwise (-0.0 and NaN stay), without a branch: on a matrix with zero row
 // sums (MPS, Neumann) the sign of each rounded t is a coin toss, and as a branch GCC made of
 // std::max it was a third of the scan's time (session 16).
@@ -116,29 +107,31 @@ inline double non_negative(double t) {
 #endif
 }
 
+// One pass over the rows for 1/a_ii (where a_ii > 0, else 0: no pair with that row), the rows
+// left out, the crossing steps of the block cuts (held in `crossing` until the cuts are placed,
+// as in pairwise_aggregation) and lower[i], the entries of row i of s not above the diagonal
+// (clamped at 255), where the pairing's candidates end; with sums_out (a symmetric matrix), the
+// row sums too, symmetric_row_sums' bitwise (its pass over the matrix of its own cost about one
+// fine SpMV on the seed's matrix).
 template <bool Dominance, bool Sums>
 void scan_rows(const CsrView& a, const CsrView& s, bool symmetric, double delta,
-               std::span<const double> row_sums, double* sums_out, bool blocked,
-               RowTerms* terms, char* marked, index_t* crossing) {
+               double* sums_out, bool blocked,
+               double* inv, char* marked, index_t* crossing, std::uint8_t* lower) {
   const index_t n = a.rows;
   const offset_t* rp = a.row_ptr.data();
   const index_t* col = a.col.data();
   const double* val = a.val.data();
-  const double* given = row_sums.data();
 #pragma omp parallel for schedule(static) if (n > detail::kParallelRows)
   for (index_t i = 0; i < n; ++i) {
     const detail::RowScan r =
         detail::scan_row_entries<Dominance, Sums>(col, val, rp[i], rp[i + 1], i, delta);
-    double t;
-    if constexpr (Sums) {
-      sums_out[i] = r.sum;
-      t = r.sum;
-    } else {
-      t = given[i];
-    }
-    terms[i] = {r.diag > 0 ? 1.0 / r.diag : 0.0, non_negative(t)};
+    if constexpr (Sums) sums_out[i] = r.sum;
+    inv[i] = r.diag > 0 ? 1.0 / r.diag : 0.0;
     marked[i] = Dominance && r.dominant;
     if (blocked) crossing[i] = symmetric ? r.crossing : detail::crossing_step(s, i);
+    const index_t not_above = symmetric ? static_cast<index_t>(rp[i + 1] - rp[i]) - r.above
+                                        : detail::entries_not_above(s, i);
+    lower[i] = static_cast<std::uint8_t>(std::min<index_t>(not_above, 255));
   }
 }
 
@@ -147,7 +140,7 @@ void scan_rows(const CsrView& a, const CsrView& s, bool symmetric, double delta,
 // quotients of each mu were the loop's latency); each mu is pair_quality_inv's, the same
 // operations in the same order, so the choice is bitwise the scalar one's.
 index_t best_candidate(double inv_i, double t_i, const index_t* cj, const double* cv,
-                       std::size_t nc, const RowTerms* terms, double& best) {
+                       std::size_t nc, const double* inv, const double* sums, double& best) {
   constexpr double never = std::numeric_limits<double>::infinity();
   index_t partner = -1;
   best = never;
@@ -158,9 +151,9 @@ index_t best_candidate(double inv_i, double t_i, const index_t* cj, const double
   const __m128d one = _mm_set1_pd(1.0), two = _mm_set1_pd(2.0), inf = _mm_set1_pd(never);
   const __m128d ti_positive = _mm_cmpgt_pd(ti, zero);
   for (; c + 1 < nc; c += 2) {
-    const RowTerms& r0 = terms[cj[c]];
-    const RowTerms& r1 = terms[cj[c + 1]];
-    const __m128d vj = _mm_set_pd(r1.inv, r0.inv), tj = _mm_set_pd(r1.t, r0.t);
+    const index_t j0 = cj[c], j1 = cj[c + 1];
+    const __m128d vj = _mm_set_pd(inv[j1], inv[j0]);
+    const __m128d tj = _mm_max_pd(zero, _mm_set_pd(sums[j1], sums[j0]));  // non_negative
     const __m128d sum = _mm_add_pd(ti, tj);
     const __m128d sum_positive = _mm_cmpgt_pd(sum, zero);
     const __m128d divisor = _mm_or_pd(_mm_and_pd(sum_positive, sum),
@@ -180,8 +173,8 @@ index_t best_candidate(double inv_i, double t_i, const index_t* cj, const double
   }
 #endif
   for (; c < nc; ++c) {
-    const RowTerms& r = terms[cj[c]];
-    const double m = pair_quality_inv(inv_i, r.inv, cv[c], t_i, r.t);
+    const index_t j = cj[c];
+    const double m = pair_quality_inv(inv_i, inv[j], cv[c], t_i, non_negative(sums[j]));
     const bool better = m < best;
     best = better ? m : best;
     partner = better ? cj[c] : partner;
@@ -206,31 +199,35 @@ Aggregates quality_pass(const CsrView& a, const AggregationParams& p, bool exclu
   detail::assign_large(out.aggregate, n, index_t{-1});
   std::vector<char> marked = detail::large_vector<char>(n, 0);
   // Every entry is written by the scan.
-  const detail::HugeBuffer<RowTerms> terms(static_cast<std::size_t>(n));
+  const detail::HugeBuffer<double> inv(static_cast<std::size_t>(n));
+  // Clamped at 255: skipping fewer entries than there are below the diagonal only reads more.
+  const detail::HugeBuffer<std::uint8_t> lower(static_cast<std::size_t>(n));
   // One pass over the rows for the diagonal, the rows left out (as in pairwise_aggregation:
   // a_ii >= delta sum_j |a_ij|, and empty rows) and the crossing counts of the block cuts.
   const bool blocked = p.block_rows > 0 && p.block_rows < n;
   const std::span<index_t> crossing(out.aggregate);
   const double delta = p.diagonal_dominance;
   if (exclude_dominant && sums_out)
-    scan_rows<true, true>(a, s, symmetric, delta, row_sums, sums_out, blocked, terms.data(),
-                          marked.data(), crossing.data());
+    scan_rows<true, true>(a, s, symmetric, delta, sums_out, blocked, inv.data(),
+                          marked.data(), crossing.data(), lower.data());
   else if (exclude_dominant)
-    scan_rows<true, false>(a, s, symmetric, delta, row_sums, sums_out, blocked, terms.data(),
-                           marked.data(), crossing.data());
+    scan_rows<true, false>(a, s, symmetric, delta, sums_out, blocked, inv.data(),
+                           marked.data(), crossing.data(), lower.data());
   else if (sums_out)
-    scan_rows<false, true>(a, s, symmetric, delta, row_sums, sums_out, blocked, terms.data(),
-                           marked.data(), crossing.data());
+    scan_rows<false, true>(a, s, symmetric, delta, sums_out, blocked, inv.data(),
+                           marked.data(), crossing.data(), lower.data());
   else
-    scan_rows<false, false>(a, s, symmetric, delta, row_sums, sums_out, blocked, terms.data(),
-                            marked.data(), crossing.data());
+    scan_rows<false, false>(a, s, symmetric, delta, sums_out, blocked, inv.data(),
+                            marked.data(), crossing.data(), lower.data());
 
   const std::vector<index_t> starts =
       blocked ? detail::starts_from_crossing(crossing, p.block_rows) : std::vector<index_t>{0, n};
   const auto nblocks = static_cast<index_t>(starts.size()) - 1;
   std::vector<index_t> counts(static_cast<std::size_t>(nblocks) + 1, 0);
+  const double* sums = sums_out != nullptr ? sums_out : row_sums.data();
   const offset_t* rp = s.row_ptr.data();
   const index_t* col = s.col.data();
+  constexpr index_t kAhead = 16;  // rows: the prefetch distance of the candidates' entries
   const double* val = s.val.data();
   char* mark = marked.data();
   index_t* aggregate = out.aggregate.data();
@@ -247,14 +244,22 @@ Aggregates quality_pass(const CsrView& a, const AggregationParams& p, bool exclu
     // i and the aggregates are numbered in the order of their first row.
     for (index_t i = lo; i < hi; ++i) {
       if (mark[i]) continue;
+      if (i + kAhead < hi) {
+        const offset_t k = rp[i + kAhead] + lower[i + kAhead];
+        __builtin_prefetch(col + k);
+        __builtin_prefetch(val + k);
+        __builtin_prefetch(val + k + 8);
+      }
       index_t partner = -1;
       double best = std::numeric_limits<double>::infinity();
-      const double inv_i = terms[i].inv;
+      const double inv_i = inv[i];
       if (inv_i > 0) {  // else every mu is infinite
         // The candidates first, without branches (whether a neighbour is still unmarked is a
         // coin toss): in the block, not i, unmarked, a nonzero coupling. Another block's marks
-        // are never read (that block pairs meanwhile): outside the block, i's own is.
-        const offset_t begin = rp[i], end = rp[i + 1];
+        // are never read (that block pairs meanwhile): outside the block, i's own is. Only the
+        // entries above the diagonal can be candidates (every row before i is marked): the
+        // loop skips the others, half of each row (session 16).
+        const offset_t begin = rp[i] + lower[i], end = rp[i + 1];
         if (cand_col.size() < static_cast<std::size_t>(end - begin)) {
           cand_col.resize(static_cast<std::size_t>(end - begin));
           cand_val.resize(static_cast<std::size_t>(end - begin));
@@ -270,7 +275,7 @@ Aggregates quality_pass(const CsrView& a, const AggregationParams& p, bool exclu
           cv[nc] = v;
           nc += in & (j != i) & (mark[in ? j : i] == 0) & (v != 0);
         }
-        partner = best_candidate(inv_i, terms[i].t, cj, cv, nc, terms.data(), best);
+        partner = best_candidate(inv_i, non_negative(sums[i]), cj, cv, nc, inv.data(), sums, best);
       }
       aggregate[i] = count;
       mark[i] = 1;

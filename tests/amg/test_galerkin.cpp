@@ -68,8 +68,9 @@ pamg::CsrMatrix reference(const pamg::CsrMatrix& a, const pamg::Aggregates& agg)
 
 TEST(Galerkin, SameMatrixAtOneTwoAndThreeThreads) {
   // 60 000 coarse rows: above the parallel threshold (detail::kParallelRows). About 6 entries a
-  // row and about 11: the rows are built with a branch below 10 entries a row, with selects
-  // from 10 on (galerkin.cpp, use_selects), and both must give the reference bit for bit.
+  // row and about 11: the rows are built with a branch below 10 entries a row, with the dense
+  // accumulator from 10 on (galerkin_rows.hpp, use_dense), and both must give the reference bit
+  // for bit.
   for (const auto& [n, extra] : {std::pair<pamg::index_t, int>{240000, 5}, {100000, 10}}) {
     SCOPED_TRACE(extra);
     const pamg::index_t nc = 60000;
@@ -111,9 +112,10 @@ TEST(Galerkin, SmallerCallAfterALargerOneAtTwoThreads) {
 }
 
 TEST(Galerkin, EverySortOfACoarseRowAtOneAndTwoThreads) {
-  // Particle-like rows (13 entries, galerkin.cpp's selects and rank sort) in aggregates of 1, 2
-  // and 3 rows, so that coarse rows of up to 16 entries, of 17-32 and of more than 32 come out
-  // (the 4-vector and 8-vector rank sorts and the insertion sort): all equal to the reference.
+  // Particle-like rows (13 entries, galerkin_rows.hpp's dense accumulator and rank sort) in
+  // aggregates of 1, 2 and 3 rows, so that coarse rows of up to 16 entries, of 17-32 and of more
+  // than 32 come out (the 4-vector and 8-vector rank sorts and the insertion sort): all equal to
+  // the reference.
   const pamg::index_t n = 120000;
   const pamg::CsrMatrix a = scattered_matrix(n, 11, 12);
   pamg::Aggregates agg;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -261,4 +262,98 @@ TEST(QualityAggregation, SlowQualityCoarseningFallsBackToPlainPairingEverywhere)
   ASSERT_EQ(hq.num_levels(), hp.num_levels());
   for (int k = 0; k + 1 < hp.num_levels(); ++k)
     EXPECT_EQ(hq.level(k).to_coarse.aggregate, hp.level(k).to_coarse.aggregate) << "level " << k;
+}
+
+namespace {
+
+// A particle-like symmetric matrix on an nx x nx grid: each row coupled to the 12 neighbours
+// within distance 2 (13 entries a row, as the seed's MPS rows: Galerkin's dense kernel),
+// weights perturbed symmetrically; zero row sums up to rounding (whose sign is a coin toss),
+// an excess on every 11th row and every 97th row strongly dominant (left out of aggregation).
+pamg::CsrMatrix disk_matrix(pamg::index_t nx, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const pamg::index_t n = nx * nx;
+  std::vector<pamg::index_t> ri, ci;
+  std::vector<double> v, diag(static_cast<std::size_t>(n), 0.0);
+  const int offsets[6][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}, {2, 0}, {0, 2}};  // one of each +-
+  for (pamg::index_t y = 0; y < nx; ++y)
+    for (pamg::index_t x = 0; x < nx; ++x)
+      for (const auto& o : offsets) {
+        const pamg::index_t xx = x + o[0], yy = y + o[1];
+        if (xx < 0 || xx >= nx || yy < 0 || yy >= nx) continue;
+        const pamg::index_t i = y * nx + x, j = yy * nx + xx;
+        const double w = -(0.5 + u(rng)) / (o[0] * o[0] + o[1] * o[1]);
+        ri.insert(ri.end(), {i, j}), ci.insert(ci.end(), {j, i}), v.insert(v.end(), {w, w});
+        diag[i] -= w, diag[j] -= w;
+      }
+  for (pamg::index_t i = 0; i < n; ++i) {
+    const double excess = i % 97 == 0 ? 10.0 * diag[i] : i % 11 == 0 ? 0.1 * diag[i] : 0.0;
+    ri.push_back(i), ci.push_back(i), v.push_back(diag[i] + excess);
+  }
+  return pamg::from_triplets(n, n, ri, ci, v, pamg::Duplicates::sum);
+}
+
+}  // namespace
+
+TEST(QualityAggregation, PassWithItsOwnRowSumsIsThePassWithSymmetricRowSums) {
+  // quality_aggregation_with_sums makes the row sums in its scan of the rows: the same sums to
+  // the last bit and the same aggregates, at 1 and 2 threads, in blocks and without.
+  const pamg::CsrMatrix a = disk_matrix(330, 5);  // 108 900 rows: past the parallel threshold
+  const std::vector<double> t = pamg::symmetric_row_sums(a.view(), true);
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2})
+    for (pamg::index_t block_rows : {0, 30000}) {
+      SCOPED_TRACE(threads * 1000000 + block_rows);
+      omp_set_num_threads(threads);
+      pamg::AggregationParams p;
+      p.block_rows = block_rows;
+      const pamg::Aggregates want = pamg::quality_aggregation(a.view(), p, true, true, t);
+      std::vector<double> sums;
+      const pamg::Aggregates got = pamg::quality_aggregation_with_sums(a.view(), p, true, sums);
+      EXPECT_EQ(got.count, want.count);
+      EXPECT_EQ(got.aggregate, want.aggregate);
+      ASSERT_EQ(sums.size(), t.size());
+      EXPECT_EQ(0, std::memcmp(sums.data(), t.data(), t.size() * sizeof(double)));
+    }
+  omp_set_num_threads(saved);
+}
+
+TEST(QualityAggregation, HierarchyPassesAreThoseOfThePublicSteps) {
+  // Hierarchy::build pairs a symmetric level's first pass with the row sums made in its own scan
+  // (quality_aggregation_with_sums): the aggregates and the level matrix must be those of the
+  // public steps (symmetric_row_sums, quality_aggregation, galerkin, aggregate_sums) bit for
+  // bit, at 1 and 2 threads. Some rows are left out (strongly dominant).
+  const pamg::CsrMatrix a = disk_matrix(330, 9);
+  pamg::AggregationParams p;
+  const std::vector<double> t = pamg::symmetric_row_sums(a.view(), true);
+  const pamg::Aggregates first = pamg::quality_aggregation(a.view(), p, true, true, t);
+  int left_out = 0;
+  for (pamg::index_t c : first.aggregate) left_out += c < 0;
+  EXPECT_GT(left_out, 1000);
+  const pamg::CsrMatrix pairs = pamg::galerkin(a.view(), first);
+  const pamg::Aggregates second =
+      pamg::quality_aggregation(pairs.view(), p, false, true, pamg::aggregate_sums(first, t));
+  const pamg::CsrMatrix quads = pamg::galerkin(pairs.view(), second);
+  pamg::HierarchyParams hp;
+  hp.aggregation.kind = pamg::AggregationKind::quality;
+  hp.coarse_numbering = pamg::CoarseNumbering::first_row;
+  hp.symmetry = pamg::Symmetry::symmetric;
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    omp_set_num_threads(threads);
+    const pamg::Hierarchy h(a.view(), hp);
+    ASSERT_GE(h.num_levels(), 2);
+    const auto& passes = h.level(0).passes;
+    ASSERT_EQ(passes.size(), 2u);
+    EXPECT_EQ(pamg::aggregates_hash(passes[0]), pamg::aggregates_hash(first));
+    EXPECT_EQ(pamg::aggregates_hash(passes[1]), pamg::aggregates_hash(second));
+    const pamg::CsrMatrix& coarse = h.level(1).a;
+    EXPECT_EQ(coarse.row_ptr, quads.row_ptr);
+    EXPECT_EQ(coarse.col, quads.col);
+    ASSERT_EQ(coarse.val.size(), quads.val.size());
+    EXPECT_EQ(0, std::memcmp(coarse.val.data(), quads.val.data(), quads.val.size() * 8));
+  }
+  omp_set_num_threads(saved);
 }
