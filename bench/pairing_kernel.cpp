@@ -205,8 +205,8 @@ int main(int argc, char** argv) {
               tg.cpu = std::min(tg.cpu, cpu_now() - c0);
               tg.wall = std::min(tg.wall, wall_now() - w0);
             }
-            std::printf("%-9s t=%d level %d galerkin %d  rows %9d nnz %10lld  cpu %.4f s wall %.4f s"
-                        "  %.2f ns/entry (cpu)  hash %016" PRIx64 "\n",
+            std::printf("%-9s t=%d level %d galerkin %d  rows %9d nnz %10lld  cpu %.4f s "
+                        "wall %.4f s  %.2f ns/entry (cpu)  hash %016" PRIx64 "\n",
                         kind.c_str(), t, k, pass, next.rows, static_cast<long long>(next.nnz()),
                         tg.cpu, tg.wall, 1e9 * tg.cpu / static_cast<double>(view.nnz()),
                         hash(next));

@@ -125,7 +125,12 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
 }
 
 #if defined(__SSE2__)
-// rank_sort of the columns (distinct) taking each one's value from acc, which is reset to +0.0.
+// Rank sort of a row's n <= 4 Vectors columns sc (distinct: one entry per coarse column) into
+// out_col: each entry's place is the number of smaller columns, counted four at a time without
+// branches (an insertion sort's loop exits are mispredicted on particle matrices: the seed's
+// fine -> pairs product moves 1.4 of a coarse row's 10.7 entries, 4.2 places in all; log,
+// "Session 12: the Galerkin kernel"). Each column's sum goes from acc to out_val and its slot is
+// reset to +0.0. sc must have room for 4 Vectors entries (the tail is overwritten).
 template <int Vectors>
 inline void rank_sort_cols(index_t* sc, offset_t n, index_t* out_col, double* acc,
                            double* out_val) {
