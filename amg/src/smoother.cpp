@@ -115,15 +115,16 @@ void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
   const index_t* col = a.col.data();
   double* xp = x.data();
   // x_i += (b_i - sum_j a_ij x_j) / a_ii, with x_i itself still the old value in the sum.
-  // The full sweeps take two entries per trip of the loop (row_dot.hpp, bitwise the plain loop);
-  // the first sweep's ranges (about half of a row) keep the plain loop, which measured faster on
-  // the coarse levels' short ranges.
+  // Two entries per trip of the loop and the odd one without a branch (row_dot.hpp, bitwise the
+  // plain loop), also on the first sweep's ranges (about half of a row): session 13 kept the
+  // plain loop there, which measured faster on the coarse levels' short ranges while the odd
+  // entry was a branch; without it the seed's solve gained ~2 % more (session 16).
   auto relax = [&](index_t i) {
     double s = b[i];
     if constexpr (FromZero) {
       const offset_t first = rp[i] + ranges[2 * static_cast<std::size_t>(i)];
       const offset_t end = rp[i] + ranges[2 * static_cast<std::size_t>(i) + 1];
-      for (offset_t k = first; k < end; ++k) s -= static_cast<double>(val[k]) * xp[col[k]];
+      s = detail::row_sum<true>(s, val, col, xp, first, end);
     } else {
       s = detail::row_sum<true>(s, val, col, xp, rp[i], rp[i + 1]);
     }

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -169,4 +171,30 @@ TEST(RowDot, RestrictedResidualIsThePlainLoop) {
       ASSERT_EQ(rc[c], s) << "aggregate " << c << " single " << single;
     }
   }
+}
+
+// The odd last entry is summed without a branch (row_dot.hpp): an even row reads its last
+// entry again and adds a signed zero in its place. On x with an infinity and a NaN in it, every
+// row is still the plain loop's sum, bit for bit: a row of even length that ends on the
+// infinity is inf, not the NaN of a product masked by multiplying it with zero.
+TEST(RowDot, ProductWithInfiniteAndNanEntriesIsThePlainLoop) {
+  const pamg::CsrMatrix a = rows_of_lengths(3000, kLengths, 9);
+  std::vector<double> x = random_vector(a.rows, 10);
+  // The last column of the first row of 4 entries (even: its last entry is read again).
+  index_t even = 0;
+  while (a.row_ptr[even + 1] - a.row_ptr[even] != 4) ++even;
+  const index_t inf_col = a.col[a.row_ptr[even + 1] - 1];
+  x[inf_col] = std::numeric_limits<double>::infinity();
+  x[(inf_col + 1234) % a.rows] = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> y(a.rows);
+  pamg::spmv_dots(a.view(), {}, x, y, {}, nullptr);
+  int finite_rows = 0;
+  for (index_t i = 0; i < a.rows; ++i) {
+    const double ref = one_chain(a, a.val.data(), x, i);
+    ASSERT_EQ(std::memcmp(&y[i], &ref, sizeof ref) == 0 || (std::isnan(ref) && std::isnan(y[i])), true)
+        << "row " << i << ": " << y[i] << " against " << ref;
+    finite_rows += std::isfinite(y[i]);
+  }
+  EXPECT_TRUE(std::isinf(y[even])) << y[even];
+  EXPECT_GT(finite_rows, a.rows / 2);
 }
