@@ -45,8 +45,8 @@ double RestrictedUpper::bytes() const {
 
 namespace {
 
-template <class V>
-void restrict_impl(const RestrictedUpper& ru, const V* val, const double* x, double* rc) {
+template <bool Mixed, class V>
+void restrict_rows(const RestrictedUpper& ru, const V* val, const double* x, double* rc) {
   const offset_t* rp = ru.row_ptr.data();
   const index_t nc = ru.rows;
   // Parallel as the fine level's loops (the columns are fine rows): parallel.hpp.
@@ -55,25 +55,33 @@ void restrict_impl(const RestrictedUpper& ru, const V* val, const double* x, dou
     const index_t* base = ru.base.data();
 #pragma omp parallel for schedule(static) if (ru.cols > detail::kParallelRows)
     for (index_t c = 0; c < nc; ++c)
-      rc[c] = detail::row_sum<false>(0.0, val, col16, x + base[c], rp[c], rp[c + 1]);
+      rc[c] = detail::row_sum<false, Mixed>(0.0, val, col16, x + base[c], rp[c], rp[c + 1]);
     return;
   }
   const index_t* col = ru.col.data();
 #pragma omp parallel for schedule(static) if (ru.cols > detail::kParallelRows)
   for (index_t c = 0; c < nc; ++c) {
-    rc[c] = detail::row_sum<false>(0.0, val, col, x, rp[c], rp[c + 1]);
+    rc[c] = detail::row_sum<false, Mixed>(0.0, val, col, x, rp[c], rp[c + 1]);
   }
 }
 
 template <class V>
-void spmv_dots_impl(const CsrView& a, const V* val, const double* x, double* y,
+void restrict_impl(const RestrictedUpper& ru, const V* val, const double* x, double* rc) {
+  if (detail::mixed_parities(ru.row_ptr.data(), ru.rows))
+    restrict_rows<true>(ru, val, x, rc);
+  else
+    restrict_rows<false>(ru, val, x, rc);
+}
+
+template <bool Mixed, class V>
+void spmv_dots_rows(const CsrView& a, const V* val, const double* x, double* y,
                     const DotPair* pr, std::size_t np, double* out) {
   const offset_t* rp = a.row_ptr.data();
   const index_t* col = a.col.data();
   detail::chunked_sums(static_cast<std::size_t>(a.rows), kDotChunk, np, out,
                        [&](std::size_t b, std::size_t e, double* part) {
     for (std::size_t i = b; i < e; ++i) {
-      y[i] = detail::row_sum<false>(0.0, val, col, x, rp[i], rp[i + 1]);
+      y[i] = detail::row_sum<false, Mixed>(0.0, val, col, x, rp[i], rp[i + 1]);
     }
     for (std::size_t p = 0; p < np; ++p) {  // the chunk of y is still in cache
       const double* u = pr[p].x.data();
@@ -83,6 +91,15 @@ void spmv_dots_impl(const CsrView& a, const V* val, const double* x, double* y,
       part[p] = s;
     }
   });
+}
+
+template <class V>
+void spmv_dots_impl(const CsrView& a, const V* val, const double* x, double* y,
+                    const DotPair* pr, std::size_t np, double* out) {
+  if (detail::mixed_parities(a.row_ptr.data(), a.rows))
+    spmv_dots_rows<true>(a, val, x, y, pr, np, out);
+  else
+    spmv_dots_rows<false>(a, val, x, y, pr, np, out);
 }
 
 }  // namespace

@@ -15,16 +15,17 @@ using Span = std::span<double>;
 // (spmv_dots' A z into a vector, then this loop reading it): each row's product is the same
 // row_sum, the sums are taken chunk by chunk in the chunks of dots() (vector_ops.hpp), each
 // in its own loop as before.
-void fcg_product_directions(const CsrView& a, double beta, std::span<const double> z,
-                            std::span<const double> r, std::span<double> p, std::span<double> q,
-                            double* out) {
+template <bool Mixed>
+void fcg_product_directions_rows(const CsrView& a, double beta, std::span<const double> z,
+                                 std::span<const double> r, std::span<double> p,
+                                 std::span<double> q, double* out) {
   const offset_t* rp = a.row_ptr.data();
   const index_t* col = a.col.data();
   const double* val = a.val.data();
   const double* zp = z.data();
   detail::chunked_sums(p.size(), kDotChunk, 2, out, [&](std::size_t lo, std::size_t hi, double* part) {
     for (std::size_t i = lo; i < hi; ++i) {
-      const double az = detail::row_sum<false>(0.0, val, col, zp, rp[i], rp[i + 1]);
+      const double az = detail::row_sum<false, Mixed>(0.0, val, col, zp, rp[i], rp[i + 1]);
       p[i] = zp[i] + beta * p[i];
       q[i] = az + beta * q[i];
     }
@@ -34,6 +35,16 @@ void fcg_product_directions(const CsrView& a, double beta, std::span<const doubl
     part[0] = pq;
     part[1] = pr;
   });
+}
+
+// Mixed: the odd entry of each row without a branch (row_dot.hpp).
+void fcg_product_directions(const CsrView& a, double beta, std::span<const double> z,
+                            std::span<const double> r, std::span<double> p, std::span<double> q,
+                            double* out) {
+  if (detail::mixed_parities(a.row_ptr.data(), a.rows))
+    fcg_product_directions_rows<true>(a, beta, z, r, p, q, out);
+  else
+    fcg_product_directions_rows<false>(a, beta, z, r, p, q, out);
 }
 
 }  // namespace

@@ -101,10 +101,11 @@ namespace {
 // FromZero: the first forward sweep from x = 0, reading only each row's range of entries whose
 // columns hold a value by then (first_sweep_ranges); the entries left out multiply zeros, and
 // subtracting a zero product leaves the sum bitwise as it was.
-template <bool Forward, bool FromZero, class V>
-void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
-           std::span<const double> b, std::span<double> x, const SmootherBlocks& sb,
-           const std::uint32_t* ranges = nullptr) {
+// Mixed: the rows' lengths of mixed parity (row_dot.hpp).
+template <bool Forward, bool FromZero, bool Mixed, class V>
+void sweep_rows(const CsrView& a, const V* val, std::span<const double> inv_diag,
+                std::span<const double> b, std::span<double> x, const SmootherBlocks& sb,
+                const std::uint32_t* ranges) {
   static_assert(Forward || !FromZero);
   if (sb.has_lines()) {
     detail::line_sweep(a, val, b, x, sb, Forward);
@@ -115,18 +116,22 @@ void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
   const index_t* col = a.col.data();
   double* xp = x.data();
   // x_i += (b_i - sum_j a_ij x_j) / a_ii, with x_i itself still the old value in the sum.
-  // Two entries per trip of the loop and the odd one without a branch (row_dot.hpp, bitwise the
-  // plain loop), also on the first sweep's ranges (about half of a row): session 13 kept the
-  // plain loop there, which measured faster on the coarse levels' short ranges while the odd
-  // entry was a branch; without it the seed's solve gained ~2 % more (session 16).
+  // The full sweeps take two entries per trip of the loop (row_dot.hpp, bitwise the plain loop).
+  // The first sweep's ranges (about half of a row) keep the plain loop where the odd entry is a
+  // branch (measured faster on the coarse levels' short ranges, session 13); with the rows'
+  // parities mixed, the odd entry without a branch (Mixed) made the seed's solve ~2 % faster
+  // there too (session 16).
   auto relax = [&](index_t i) {
     double s = b[i];
     if constexpr (FromZero) {
       const offset_t first = rp[i] + ranges[2 * static_cast<std::size_t>(i)];
       const offset_t end = rp[i] + ranges[2 * static_cast<std::size_t>(i) + 1];
-      s = detail::row_sum<true>(s, val, col, xp, first, end);
+      if constexpr (Mixed)
+        s = detail::row_sum<true, true>(s, val, col, xp, first, end);
+      else
+        for (offset_t k = first; k < end; ++k) s -= static_cast<double>(val[k]) * xp[col[k]];
     } else {
-      s = detail::row_sum<true>(s, val, col, xp, rp[i], rp[i + 1]);
+      s = detail::row_sum<true, Mixed>(s, val, col, xp, rp[i], rp[i + 1]);
     }
     xp[i] += s * inv_diag[i];
   };
@@ -173,6 +178,21 @@ void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
       sweep_pair(sb.blocks[first + 2 * q], sb.blocks[first + 2 * q + 1]);
     if (count % 2 == 1) sweep_one(sb.blocks[first + count - 1]);
   }
+}
+
+template <bool Forward, bool FromZero, class V>
+void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
+           std::span<const double> b, std::span<double> x, const SmootherBlocks& sb,
+           const std::uint32_t* ranges = nullptr) {
+  const bool mixed =
+      FromZero ? detail::mixed_parities(a.rows, [ranges](index_t i) {
+        return ranges[2 * static_cast<std::size_t>(i) + 1] - ranges[2 * static_cast<std::size_t>(i)];
+      })
+               : detail::mixed_parities(a.row_ptr.data(), a.rows);
+  if (mixed)
+    sweep_rows<Forward, FromZero, true>(a, val, inv_diag, b, x, sb, ranges);
+  else
+    sweep_rows<Forward, FromZero, false>(a, val, inv_diag, b, x, sb, ranges);
 }
 
 }  // namespace
