@@ -198,3 +198,28 @@ TEST(RowDot, ProductWithInfiniteAndNanEntriesIsThePlainLoop) {
   EXPECT_TRUE(std::isinf(y[even])) << y[even];
   EXPECT_GT(finite_rows, a.rows / 2);
 }
+
+// The first sweep from zero on its ranges (lengths of both parities here, so the branch-free
+// odd entry): bitwise the full sweep of one entry per trip from x = 0.
+TEST(RowDot, FirstSweepOfRangesOfEveryLengthIsThePlainSweepFromZero) {
+  const pamg::CsrMatrix a = rows_of_lengths(3000, kLengths, 11);
+  const pamg::SmootherBlocks sb = pamg::color_blocks(a.view(), 256);
+  const auto ranges = pamg::first_sweep_ranges(a.view(), sb);
+  const std::vector<double> inv = inverse_diagonal(a), b = random_vector(a.rows, 12);
+  const std::vector<float> val32(a.val.begin(), a.val.end());
+  int odd = 0;
+  for (std::size_t i = 0; i < ranges.size(); i += 2) odd += (ranges[i + 1] - ranges[i]) % 2;
+  EXPECT_GT(odd, a.rows / 8);
+  EXPECT_LT(odd, 7 * a.rows / 8);
+  for (bool single : {false, true}) {
+    std::vector<double> x(a.rows, 0.0), ref(a.rows, 0.0);
+    if (single)
+      one_chain_sweep(a, val32.data(), inv, b, ref, sb, true);
+    else
+      one_chain_sweep(a, a.val.data(), inv, b, ref, sb, true);
+    pamg::gauss_seidel_forward_from_zero(
+        a.view(), single ? std::span<const float>(val32) : std::span<const float>(), inv, b, x,
+        sb, ranges);
+    EXPECT_EQ(x, ref) << "single " << single;
+  }
+}
