@@ -184,11 +184,12 @@ template <bool Forward, bool FromZero, class V>
 void sweep(const CsrView& a, const V* val, std::span<const double> inv_diag,
            std::span<const double> b, std::span<double> x, const SmootherBlocks& sb,
            const std::uint32_t* ranges = nullptr) {
-  const bool mixed =
-      FromZero ? detail::mixed_parities(a.rows, [ranges](index_t i) {
-        return ranges[2 * static_cast<std::size_t>(i) + 1] - ranges[2 * static_cast<std::size_t>(i)];
-      })
-               : detail::mixed_parities(a.row_ptr.data(), a.rows);
+  auto range_length = [ranges](index_t i) {
+    const std::size_t q = 2 * static_cast<std::size_t>(i);
+    return ranges[q + 1] - ranges[q];
+  };
+  const bool mixed = FromZero ? detail::mixed_parities(a.rows, range_length)
+                              : detail::mixed_parities(a.row_ptr.data(), a.rows);
   if (mixed)
     sweep_rows<Forward, FromZero, true>(a, val, inv_diag, b, x, sb, ranges);
   else
