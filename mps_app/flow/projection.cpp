@@ -43,6 +43,8 @@ FlowSolver<D>::FlowSolver(const pp::Walls<D>& walls, const FlowParams<D>& params
   if (!(params.pressure_keep_distance >= 0.0 && params.pressure_keep_distance <= 100.0))
     throw Error("flow: pressure_keep_distance must be in [0, 100] (l0), got " +
                 std::to_string(params.pressure_keep_distance));
+  if (params.pressure_force == PressureForce::conservative && params.free_surface)
+    throw Error("flow: pressure_force conservative is for closed domains only (free_surface false)");
   mirrors_.set_line_of_sight(params.line_of_sight);
   reset_particles(std::move(x), std::move(u));
   if (!(params.density_relaxation >= 0.0 && params.density_relaxation <= 1.0))
@@ -105,6 +107,19 @@ FlowStepInfo FlowSolver<D>::step() {
   lp.re = re;
   lp.ill_conditioned = pp::IllConditioned::pseudo_inverse;  // a lone surface particle
   const auto c = pp::lsmps_coefficients<D>(all, nbr, lp, roles);
+  // The pressure gradient of the predictor and the correction (FlowParams::pressure_force).
+  const bool conservative_force = P.pressure_force == PressureForce::conservative;
+  if (conservative_force && (conservative_x_ != x_ || conservative_.pair.size() != static_cast<std::size_t>(nbr.size()))) {
+    conservative_ = conservative_gradient<D>(nbr, all, n, c.gradient, re, l0);
+    conservative_x_ = x_;
+    info.conservative_iterations = conservative_.iterations;
+  }
+  const auto pressure_gradient = [&](std::span<const double> field, std::span<Vec<D>> out) {
+    if (conservative_force)
+      apply_conservative_gradient<D>(nbr, conservative_, n, field, out);
+    else
+      pp::lsmps_gradient<D>(nbr, c, field, out);
+  };
 
   // Free surface: weight sum below beta n0; its outward normal from the neighbours' side.
   std::vector<Vec<D>> outward(un, Vec<D>::Zero());
@@ -167,7 +182,7 @@ FlowStepInfo FlowSolver<D>::step() {
         mirror_constant[m] = pall[un + m] - p_[static_cast<std::size_t>(mirrors[m].source)];
     }
     gradp_old.assign(all.size(), Vec<D>::Zero());
-    pp::lsmps_gradient<D>(nbr, c, pall, gradp_old);
+    pressure_gradient(pall, gradp_old);
     if (P.pressure_stabilisation > 0.0) pn_all = pall;
     keep_ = flow::pressure_keep_field<D>(walls, mirrors, x_, P.pressure_keep_rows, P.pressure_keep,
                                          P.pressure_keep_distance * l0);
@@ -177,7 +192,7 @@ FlowStepInfo FlowSolver<D>::step() {
       for (std::size_t j = 0; j < all.size(); ++j)
         kept[j] = keep_[j < un ? j : static_cast<std::size_t>(mirrors[j - un].source)] * pall[j];
       grad_kept.assign(all.size(), Vec<D>::Zero());
-      pp::lsmps_gradient<D>(nbr, c, kept, grad_kept);
+      pressure_gradient(kept, grad_kept);
       info.kept_rows = std::count_if(keep_.begin(), keep_.end(), [](double k) { return k < 1.0; });
     }
     for (std::size_t i = 0; i < un; ++i) {
@@ -351,7 +366,7 @@ FlowStepInfo FlowSolver<D>::step() {
   // incremental correction, whose hydrostatic part is in p^n, unless consistent_increment).
   for (std::size_t m = 0; m < mirrors.size(); ++m) pall[un + m] = phi[static_cast<std::size_t>(mirrors[m].source)] + b[m];
   std::vector<Vec<D>> grad(all.size(), Vec<D>::Zero());
-  pp::lsmps_gradient<D>(nbr, c, pall, grad);
+  pressure_gradient(pall, grad);
   double umax = 0.0;
   for (std::size_t i = 0; i < un; ++i) {
     if (prescribed_.empty() || !prescribed_[i]) u_[i] = ustar[i] - (dt / P.rho) * grad[i] + dt * P.gravity;

@@ -24,6 +24,7 @@
 #include "pamg/backend.hpp"
 #include "pamg/particles/lsmps.hpp"
 #include "pamg/particles/mirrors.hpp"
+#include "flow/conservative_gradient.hpp"
 #include "flow/keep_rows.hpp"
 #include "flow/wall_pressure.hpp"
 
@@ -130,6 +131,12 @@ struct FlowParams {
                                  // minus the divergence of the gradient, mirrors of G p^n carrying
                                  // their source's value): zero for a linear p whatever the wall
                                  // closure, where L p^n alone is not zero next to a wall
+  // The pressure gradient of the predictor and the correction (flow/conservative_gradient.hpp):
+  // LSMPS's difference form (the default, the step as before), or the central antisymmetric pair
+  // form, exact for a linear pressure, whose liquid pairs add no force and no moment (closed
+  // domains only: free_surface false). The PPE keeps the LSMPS Laplacian and divergence
+  // (docs/history/tank-log.md, session 16)
+  PressureForce pressure_force = PressureForce::lsmps;
   std::string backend = "pa-amg";
   double tolerance = 1e-8;
   bool fixed_cycle_coefficients = false;  // PA-AMG backends: the K-cycle's inner coefficients fixed
@@ -152,6 +159,8 @@ struct FlowStepInfo {
   double seconds = 0.0;          // the whole step
   long long kept_rows = 0;       // rows whose theta is below 1 (FlowParams::pressure_keep_rows)
   double source_shift = 0.0;     // FlowParams::consistent_source: the constant c taken off the source
+  int conservative_iterations = 0;  // PressureForce::conservative: the pair weights' solve (0: reused,
+                                 // the layout and the walls as at the last step)
 };
 
 template <int D>
@@ -162,7 +171,10 @@ class FlowSolver {
              std::vector<Vec<D>> u);
 
   FlowStepInfo step();
-  void walls_moved() { mirrors_.update(); }
+  void walls_moved() {
+    mirrors_.update();
+    conservative_x_.clear();
+  }
 
   double time() const { return t_; }
   long long steps() const { return steps_; }
@@ -174,6 +186,8 @@ class FlowSolver {
   // The PPE rows the diagonal guard replaced in the last step (particle indices).
   const std::vector<index_t>& guarded() const { return guarded_; }
   const FlowParams<D>& params() const { return params_; }
+  // PressureForce::conservative: the last step's pair weights (empty otherwise).
+  const ConservativeGradient<D>& conservative_weights() const { return conservative_; }
   // The last step's theta per row (FlowParams::pressure_keep_rows); empty when it is the scalar
   // pressure_keep in every row.
   const std::vector<double>& pressure_keep_field() const { return keep_; }
@@ -223,6 +237,10 @@ class FlowSolver {
   particles::NeighborSearch<D> search_;
   std::unique_ptr<Backend> viscous_solver_, ppe_solver_;
   SystemObserver observer_;
+  // PressureForce::conservative: the weights and the layout they were made on (a frozen layout
+  // reuses them; walls_moved() and any move of a particle make them again).
+  ConservativeGradient<D> conservative_;
+  std::vector<Vec<D>> conservative_x_;
 };
 
 }  // namespace pamg::mps::flow

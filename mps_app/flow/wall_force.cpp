@@ -52,6 +52,12 @@ WallForceSplit wall_force_split(const pp::Walls<3>& walls, const FlowParams<3>& 
   lp.re = re;
   lp.ill_conditioned = pp::IllConditioned::pseudo_inverse;
   auto c = pp::lsmps_coefficients<3>(all, nbr, lp, roles);  // its Laplacian guarded in place (memory)
+  // The step's pressure gradient (FlowParams::pressure_force): the conservative pair weights take
+  // g's place in the pressure terms (flow/conservative_gradient.hpp), LSMPS's stay in the closure.
+  std::vector<Vec<3>> conservative_pairs;
+  if (P.pressure_force == PressureForce::conservative)
+    conservative_pairs = conservative_gradient<3>(nbr, all, n, c.gradient, re, l0).pair;
+  const std::vector<Vec<3>>& pressure_g = conservative_pairs.empty() ? c.gradient : conservative_pairs;
   double n0 = 0.0, lambda0 = 0.0;
   lattice_moments<3>(l0, re, n0, lambda0);
   std::vector<AffineImage> neumann(mirrors.size());
@@ -132,7 +138,7 @@ WallForceSplit wall_force_split(const pp::Walls<3>& walls, const FlowParams<3>& 
     for (offset_t q = nbr.row_ptr[i]; q < nbr.row_ptr[i + 1]; ++q) {
       const auto sq = static_cast<std::size_t>(q);
       const auto j = static_cast<std::size_t>(nbr.col[sq]);
-      const Vec<3>& gij = c.gradient[sq];
+      const Vec<3>& gij = pressure_g[sq];
       gsum += gij;
       const Vec<3> fp = -volume * (pall[j] - p[si]) * gij, fs = -volume * (pall[j] + p[si]) * gij;
       const Vec<3> fv = volume * mu * lap[sq] * ((j < un ? ustar[j] : um[j - un]) - ustar[si]);

@@ -32,6 +32,9 @@
 // with consistent_increment; the plain projection's: p_m = p_s + c_m, its viscous term from u*.
 // Velocities: u_m from u* by the wall condition (no-slip: 2 u_wall - u*_s). The Laplacian is the
 // step's after its diagonal guard (flow/ppe_rows.hpp). Only a closed domain (no free surface).
+// With FlowParams::pressure_force = conservative the pressure terms take the step's pair weights
+// (flow/conservative_gradient.hpp) for g: the step's operator is then the symmetric form itself,
+// its liquid pairs cancel in force and moment and its self terms vanish (to the weights' residual).
 #include <span>
 #include <vector>
 

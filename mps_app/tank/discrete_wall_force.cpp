@@ -15,6 +15,7 @@ flow::FlowParams<3> frozen_flow_params(const Scene& s, const TankState& st) {
   fp.pressure_keep = s.qs_pressure_keep;
   fp.consistent_increment = s.qs_increment_wall == "consistent";
   fp.consistent_source = s.qs_pressure_anchor == "consistent";  // the bulk pin only sets the level
+  fp.pressure_force = flow::pressure_force_from(s.qs_pressure_force, "quasi_static.pressure_force");
   fp.pressure_stabilisation = s.qs_stabilisation;
   fp.stabilisation_interior = s.qs_stabilisation_rows == "interior";
   fp.stabilisation_difference = s.qs_stabilisation_form == "difference";

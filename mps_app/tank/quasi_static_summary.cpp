@@ -96,6 +96,7 @@ void write_quasi_static_summary(const Scene& s, const RunOptions& o, const std::
       {"pressure_keep_rows", s.qs_pressure_keep_rows},
       {"pressure_keep_distance", s.qs_pressure_keep_distance},
       {"pressure_anchor", s.qs_pressure_anchor},
+      {"pressure_force", s.qs_pressure_force},
       {"tolerance", s.qs_tolerance},
       {"first_angle", s.qs_first_angle},
       {"residual_tolerance", s.qs_residual_tolerance},

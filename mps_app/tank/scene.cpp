@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/toml_scene.hpp"
+#include "flow/conservative_gradient.hpp"
 #include "flow/keep_rows.hpp"
 #include "pamg/backend.hpp"
 #include "pamg/error.hpp"
@@ -162,6 +163,7 @@ void Scene::validate() const {
   require(qs_modes >= 0 && qs_modes <= 500, "quasi_static.modes", qs_modes, "0 to 500");
   if (qs_pressure_anchor != "particle" && qs_pressure_anchor != "consistent")
     throw Error("tank: quasi_static.pressure_anchor = '" + qs_pressure_anchor + "' is not one of particle, consistent");
+  flow::pressure_force_from(qs_pressure_force, "tank: quasi_static.pressure_force");
   require(vtu_per_revolution >= 0 && vtu_per_revolution <= 1000, "output.vtu_per_revolution",
           vtu_per_revolution, "0 to 1000");
   // The thinnest gap must hold fluid particles: between the blade tip and the baffles.
@@ -239,6 +241,7 @@ Scene from_toml(TomlScene& t) {
   t.read("quasi_static", "pressure_keep_distance", s.qs_pressure_keep_distance);
   t.read("quasi_static", "modes", s.qs_modes);
   t.read("quasi_static", "pressure_anchor", s.qs_pressure_anchor);
+  t.read("quasi_static", "pressure_force", s.qs_pressure_force);
   t.read("output", "vtu_per_revolution", s.vtu_per_revolution);
   t.finish();
   try {

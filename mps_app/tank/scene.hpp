@@ -143,6 +143,10 @@ struct Scene {
   // inconsistent part leave through it; "consistent" shifts the source so nothing does (a second
   // pressure solve a step), which removes the near-uniform pressure modes that grow at theta = 1.
   std::string qs_pressure_anchor = "particle";
+  // Session 16 (FlowParams::pressure_force in the frozen step): "lsmps" (the default, the step as
+  // before) or "conservative" (the central antisymmetric pair form of the pressure gradient, whose
+  // liquid pairs add no force and no torque: flow/conservative_gradient.hpp).
+  std::string qs_pressure_force = "lsmps";
   // [output]
   int vtu_per_revolution = 4;  // VTU frames per revolution, 0 = none
 

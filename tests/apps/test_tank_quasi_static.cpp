@@ -91,10 +91,11 @@ TEST(TankQuasiStatic, TinyRunWritesTheRunsColumnsAndKeys) {
   const auto j = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
   for (const char* key : {"particles", "polygons", "reynolds", "power_number", "np_re", "revolutions", "seconds",
                           "seconds_per_step", "pressure_iterations", "pressure_share", "viscous_iterations",
-                          "viscous_share", "tank_over_impeller", "np_re_control", "pressure_anchor"})
+                          "viscous_share", "tank_over_impeller", "np_re_control", "pressure_anchor", "pressure_force"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["mode"], "quasi_static");
   EXPECT_EQ(j["pressure_anchor"], "particle");  // the default: the step as before
+  EXPECT_EQ(j["pressure_force"], "lsmps");       // the default: the step as before
   EXPECT_EQ(j["steps"], 6);
   EXPECT_GT(j["torque"].get<double>(), 0.0);  // the liquid resists the impeller
   EXPECT_TRUE(std::isfinite(j["np_re"].get<double>()));

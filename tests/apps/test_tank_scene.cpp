@@ -235,3 +235,16 @@ TEST(TankScene, QuasiStaticPressureAnchorIsReadAndRefusedWithItsKey) {
   const std::string qs = refusal("[solver]\nmode = \"quasi_static\"\npressure_anchor = \"consistent\"\n");
   EXPECT_NE(qs.find("quasi_static.pressure_anchor"), std::string::npos) << qs;
 }
+
+// Session 16: quasi_static.pressure_force, "lsmps" by default (the step as before) or
+// "conservative" (flow/conservative_gradient.hpp), into the frozen step's FlowParams; another
+// value is refused naming the key.
+TEST(TankScene, QuasiStaticPressureForceIsReadAndRefusedWithItsKey) {
+  EXPECT_EQ(tank::Scene{}.qs_pressure_force, "lsmps");
+  EXPECT_EQ(tank::parse_scene("[quasi_static]\npressure_force = \"conservative\"\n", "t.toml").qs_pressure_force,
+            "conservative");
+  for (const char* a : {"symmetric", "LSMPS", ""}) {
+    const std::string bad = refusal(std::string("[quasi_static]\npressure_force = \"") + a + "\"\n");
+    EXPECT_NE(bad.find("quasi_static.pressure_force"), std::string::npos) << a << ": " << bad;
+  }
+}

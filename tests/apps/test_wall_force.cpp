@@ -149,6 +149,49 @@ TEST(WallForce, AConstantPressurePushesEachFaceWithItsAreaInTheSymmetricFormOnly
               split.polygon_symmetric[0].pressure_force.norm() / p0, split.self_symmetric.pressure_force.norm() / p0);
 }
 
+// Session 16, FlowParams::pressure_force = conservative (flow/conservative_gradient.hpp): on the
+// jittered box the liquid pairs of the step's pressure gradient add no force and no moment and the
+// self terms vanish, so the faces' terms are the whole liquid's (LSMPS's pairs make a moment); a
+// constant pressure gives each face p0 A n to 1 % (the rows' share of a face moves with the
+// jitter) and no net force.
+TEST(WallForce, TheConservativeFormsFacesCarryTheLiquidsWholePressureForce) {
+  const auto walls = unit_box();
+  auto fp = box_params();
+  const auto x = box_lattice(0.2);
+  const std::vector<V3> u(x.size(), V3::Zero());
+  std::vector<double> p(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) p[i] = 3.0 + x[i][0] * x[i][0] - 2.0 * x[i][1] * x[i][2];
+  const double volume = kL0 * kL0 * kL0;
+  const auto lsmps = flow::wall_force_split(walls, fp, x, u, {}, p, volume);
+  fp.pressure_force = flow::PressureForce::conservative;
+  const auto cons = flow::wall_force_split(walls, fp, x, u, {}, p, volume);
+  double faces = 0.0;
+  for (const auto& f : cons.polygon_symmetric) faces += f.pressure_force.norm();
+  const double moment = cons.liquid_symmetric.pressure_moment.norm() / faces;
+  const double moment_lsmps = lsmps.liquid_symmetric.pressure_moment.norm() / faces;
+  std::printf("jittered box, p = 3 + x^2 - 2yz, by the faces' |F|: liquid pairs force %.1e moment %.1e (lsmps %.1e / "
+              "%.3e), self terms %.1e (lsmps %.3e)\n", cons.liquid_symmetric.pressure_force.norm() / faces, moment,
+              lsmps.liquid_symmetric.pressure_force.norm() / faces, moment_lsmps,
+              cons.self_symmetric.pressure_force.norm() / faces, lsmps.self_symmetric.pressure_force.norm() / faces);
+  EXPECT_LT(cons.liquid_symmetric.pressure_force.norm(), 1e-13 * faces);
+  EXPECT_LT(moment, 1e-13);
+  EXPECT_LT(cons.self_symmetric.pressure_force.norm(), 1e-9 * faces);
+  EXPECT_GT(moment_lsmps, 1e-4);
+
+  const double p0 = 7.0;
+  const auto constant = flow::wall_force_split(walls, fp, x, u, {}, std::vector<double>(x.size(), p0), volume);
+  V3 sum = V3::Zero();
+  double worst = 0.0;
+  for (pamg::index_t q = 0; q < 6; ++q) {
+    const V3 got = constant.polygon_symmetric[static_cast<std::size_t>(q)].pressure_force;
+    worst = std::max(worst, (got - p0 * walls.normal(q)).norm() / p0);
+    sum += got;
+  }
+  std::printf("jittered box, constant p0: worst face |F - p0 A n| / p0 A %.2e, net force %.1e p0\n", worst, sum.norm() / p0);
+  EXPECT_LT(worst, 2e-2);  // measured 1.06e-2: the jitter moves what each face's rows take
+  EXPECT_LT(sum.norm(), 1e-9 * p0);
+}
+
 TEST(WallForce, OnTheTanksLayoutTheMomentsBalanceAndTheBladeFacesReadTheKnownTorque) {
   namespace tank = pamg::mps::tank;
   tank::Scene s;
