@@ -31,11 +31,13 @@ def row(label, path):
     return [v if isinstance(v, str) else f"{v:.4g}" for v in vals]
 
 
-def main(args):
-    print(",".join(COLUMNS))
+def main(args, columns=COLUMNS, make_row=row):
+    """LABEL=PATH arguments -> the CSV of make_row(LABEL, PATH) under columns (also
+    scripts/tank_conservative_table.py's)."""
+    print(",".join(columns))
     for a in args:
         label, path = a.split("=", 1)
-        print(",".join(row(label, path)))
+        print(",".join(make_row(label, path)))
 
 
 if __name__ == "__main__":

@@ -160,6 +160,12 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
         std::fprintf(stderr, "tank quasi-static: pressure_keep %.4g in %lld of %zu rows (%s within %.3g l0), 1 elsewhere\n",
                      s.qs_pressure_keep, fi.step.kept_rows, layout.size(), s.qs_pressure_keep_rows.c_str(),
                      s.qs_pressure_keep_distance);
+      if (fi.step.conservative_iterations > 0 && o.progress) {
+        const auto& cw = solver.conservative_weights();
+        std::fprintf(stderr, "tank quasi-static: conservative pressure weights: %lld pairs, %lld wall terms, %lld one-sided, "
+                     "%d CG iterations, conditions met to %.1e, correction %.3f of the LSMPS weights\n", cw.pairs,
+                     cw.wall_terms, cw.one_sided, cw.iterations, cw.residual, cw.correction);
+      }
       ++tot.steps;
       tot.step_seconds += fi.step.seconds;
       tot.pressure_seconds += fi.step.ppe_seconds;
