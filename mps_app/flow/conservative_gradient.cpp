@@ -111,8 +111,10 @@ ConservativeGradient<D> conservative_gradient(const pp::NeighborList& nbr, std::
 #pragma omp parallel for schedule(static)
     for (index_t i = 0; i < n; ++i) {
       Phi<D> acc = Phi<D>::Zero();
-      for (offset_t q = nbr.row_ptr[i]; q < nbr.row_ptr[i + 1]; ++q)
-        acc += delta(lambda, static_cast<std::size_t>(i), static_cast<std::size_t>(q)) * phi<D>(r[static_cast<std::size_t>(q)]);
+      for (offset_t q = nbr.row_ptr[i]; q < nbr.row_ptr[i + 1]; ++q) {
+        const auto sq = static_cast<std::size_t>(q);
+        acc += delta(lambda, static_cast<std::size_t>(i), sq) * phi<D>(r[sq]);
+      }
       y.template segment<K>(static_cast<Eigen::Index>(K * i)) = acc;
     }
   };

@@ -65,26 +65,6 @@ void FlowSolver<D>::set_stabilisation(double pressure_keep, double pressure_stab
 }
 
 template <int D>
-void FlowSolver<D>::reset_particles(std::vector<Vec<D>> x, std::vector<Vec<D>> u) {
-  if (x.size() != u.size()) throw Error("flow: positions and velocities differ in size");
-  if (x.empty()) throw Error("flow: no fluid particles");
-  x_ = std::move(x);
-  u_ = std::move(u);
-  p_.resize(x_.size(), 0.0);
-  surface_.assign(x_.size(), 0);
-  if (!prescribed_.empty()) prescribed_.resize(x_.size(), 0);
-  if (!outlet_.empty()) outlet_.resize(x_.size(), 0);
-  if (!outlet_p_.empty()) outlet_p_.resize(x_.size(), 0.0);
-}
-
-template <int D>
-void FlowSolver<D>::reset_particles(std::vector<Vec<D>> x, std::vector<Vec<D>> u, std::vector<double> p) {
-  if (p.size() != x.size()) throw Error("flow: positions and pressures differ in size");
-  reset_particles(std::move(x), std::move(u));
-  p_ = std::move(p);
-}
-
-template <int D>
 FlowStepInfo FlowSolver<D>::step() {
   const auto t_step = Clock::now();
   FlowStepInfo info;
@@ -109,7 +89,8 @@ FlowStepInfo FlowSolver<D>::step() {
   const auto c = pp::lsmps_coefficients<D>(all, nbr, lp, roles);
   // The pressure gradient of the predictor and the correction (FlowParams::pressure_force).
   const bool conservative_force = P.pressure_force == PressureForce::conservative;
-  if (conservative_force && (conservative_x_ != x_ || conservative_.pair.size() != static_cast<std::size_t>(nbr.size()))) {
+  const bool made = conservative_x_ == x_ && conservative_.pair.size() == static_cast<std::size_t>(nbr.size());
+  if (conservative_force && !made) {
     conservative_ = conservative_gradient<D>(nbr, all, n, c.gradient, re, l0);
     conservative_x_ = x_;
     info.conservative_iterations = conservative_.iterations;

@@ -106,11 +106,13 @@ void check_box(int m) {
   const JitteredBox<D> box(m, 0.25);
   pp::Vec<D> k;
   for (int a = 0; a < D; ++a) k[a] = 2.0 - 3.0 * a;
-  const auto constant = box.errors([](const pp::Vec<D>&) { return 7.0; }, [](const pp::Vec<D>&) { return pp::Vec<D>::Zero(); },
-                                   7.0 / box.l0);
-  const auto linear = box.errors([&](const pp::Vec<D>& y) { return 5.0 + k.dot(y); }, [&](const pp::Vec<D>&) { return k; },
-                                 k.norm());
-  const auto quad = [](const pp::Vec<D>& y) { return std::sin(3.0 * y[0]) * std::cos(2.0 * y[1]) + y[D - 1] * y[D - 1]; };
+  const auto constant = box.errors([](const pp::Vec<D>&) { return 7.0; },
+                                   [](const pp::Vec<D>&) { return pp::Vec<D>::Zero(); }, 7.0 / box.l0);
+  const auto linear = box.errors([&](const pp::Vec<D>& y) { return 5.0 + k.dot(y); },
+                                 [&](const pp::Vec<D>&) { return k; }, k.norm());
+  const auto quad = [](const pp::Vec<D>& y) {
+    return std::sin(3.0 * y[0]) * std::cos(2.0 * y[1]) + y[D - 1] * y[D - 1];
+  };
   const auto quad_grad = [](const pp::Vec<D>& y) {
     pp::Vec<D> gr = pp::Vec<D>::Zero();
     gr[0] = 3.0 * std::cos(3.0 * y[0]) * std::cos(2.0 * y[1]);
