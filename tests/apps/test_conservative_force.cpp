@@ -194,3 +194,24 @@ TEST(ConservativeForce, FrozenStepFixedPointsBesideLsmps) {
     EXPECT_LT(std::abs(swirl[1] - swirl[0]), 0.02 * swirl[0]) << theta;
   }
 }
+
+// The weights are made once per frozen layout: the first step solves for them, the next frozen
+// step reuses them (the same positions and walls), and walls_moved() makes them again.
+TEST(ConservativeForce, WeightsAreReusedOnAFrozenLayoutOnly) {
+  frozen_cases::StirredBox box(8, 1.6);
+  box.fp.pressure_keep = 0.9;
+  box.fp.pressure_force = flow::PressureForce::conservative;
+  auto s = box.solver();
+  EXPECT_GT(flow::frozen_step<2>(s, box.x).step.conservative_iterations, 0);
+  const auto first = s.conservative_weights().pair;
+  EXPECT_EQ(flow::frozen_step<2>(s, box.x).step.conservative_iterations, 0);
+  s.walls_moved();
+  EXPECT_GT(flow::frozen_step<2>(s, box.x).step.conservative_iterations, 0);
+  ASSERT_EQ(s.conservative_weights().pair.size(), first.size());
+  for (std::size_t q = 0; q < first.size(); ++q) EXPECT_EQ(s.conservative_weights().pair[q], first[q]) << q;
+  // A plain (non-frozen) step moves the particles: the next step makes them again.
+  box.fp.incremental = false;
+  auto moving = box.solver();
+  EXPECT_GT(moving.step().conservative_iterations, 0);
+  EXPECT_GT(moving.step().conservative_iterations, 0);
+}
