@@ -45,8 +45,9 @@ double RestrictedUpper::bytes() const {
 
 namespace {
 
-template <bool Mixed, class V>
-void restrict_rows(const RestrictedUpper& ru, const V* val, const double* x, double* rc) {
+template <detail::RowForm Form, class V>
+void restrict_rows(const RestrictedUpper& ru, const V* val, const double* x, double* rc,
+                   offset_t lo) {
   const offset_t* rp = ru.row_ptr.data();
   const index_t nc = ru.rows;
   // Parallel as the fine level's loops (the columns are fine rows): parallel.hpp.
@@ -55,33 +56,33 @@ void restrict_rows(const RestrictedUpper& ru, const V* val, const double* x, dou
     const index_t* base = ru.base.data();
 #pragma omp parallel for schedule(static) if (ru.cols > detail::kParallelRows)
     for (index_t c = 0; c < nc; ++c)
-      rc[c] = detail::row_sum<false, Mixed>(0.0, val, col16, x + base[c], rp[c], rp[c + 1]);
+      rc[c] = detail::row_sum_as<false, Form>(0.0, val, col16, x + base[c], rp[c], rp[c + 1], lo);
     return;
   }
   const index_t* col = ru.col.data();
 #pragma omp parallel for schedule(static) if (ru.cols > detail::kParallelRows)
   for (index_t c = 0; c < nc; ++c) {
-    rc[c] = detail::row_sum<false, Mixed>(0.0, val, col, x, rp[c], rp[c + 1]);
+    rc[c] = detail::row_sum_as<false, Form>(0.0, val, col, x, rp[c], rp[c + 1], lo);
   }
 }
 
 template <class V>
 void restrict_impl(const RestrictedUpper& ru, const V* val, const double* x, double* rc) {
-  if (detail::mixed_parities(ru.row_ptr.data(), ru.rows))
-    restrict_rows<true>(ru, val, x, rc);
-  else
-    restrict_rows<false>(ru, val, x, rc);
+  const detail::RowPlan plan = detail::row_plan(ru.row_ptr.data(), ru.rows);
+  detail::with_row_form(plan, [&](auto form) {
+    restrict_rows<decltype(form)::value>(ru, val, x, rc, plan.lo);
+  });
 }
 
-template <bool Mixed, class V>
+template <detail::RowForm Form, class V>
 void spmv_dots_rows(const CsrView& a, const V* val, const double* x, double* y,
-                    const DotPair* pr, std::size_t np, double* out) {
+                    const DotPair* pr, std::size_t np, double* out, offset_t lo) {
   const offset_t* rp = a.row_ptr.data();
   const index_t* col = a.col.data();
   detail::chunked_sums(static_cast<std::size_t>(a.rows), kDotChunk, np, out,
                        [&](std::size_t b, std::size_t e, double* part) {
     for (std::size_t i = b; i < e; ++i) {
-      y[i] = detail::row_sum<false, Mixed>(0.0, val, col, x, rp[i], rp[i + 1]);
+      y[i] = detail::row_sum_as<false, Form>(0.0, val, col, x, rp[i], rp[i + 1], lo);
     }
     for (std::size_t p = 0; p < np; ++p) {  // the chunk of y is still in cache
       const double* u = pr[p].x.data();
@@ -96,10 +97,10 @@ void spmv_dots_rows(const CsrView& a, const V* val, const double* x, double* y,
 template <class V>
 void spmv_dots_impl(const CsrView& a, const V* val, const double* x, double* y,
                     const DotPair* pr, std::size_t np, double* out) {
-  if (detail::mixed_parities(a.row_ptr.data(), a.rows))
-    spmv_dots_rows<true>(a, val, x, y, pr, np, out);
-  else
-    spmv_dots_rows<false>(a, val, x, y, pr, np, out);
+  const detail::RowPlan plan = detail::row_plan(a.row_ptr.data(), a.rows);
+  detail::with_row_form(plan, [&](auto form) {
+    spmv_dots_rows<decltype(form)::value>(a, val, x, y, pr, np, out, plan.lo);
+  });
 }
 
 }  // namespace

@@ -15,17 +15,17 @@ using Span = std::span<double>;
 // (spmv_dots' A z into a vector, then this loop reading it): each row's product is the same
 // row_sum, the sums are taken chunk by chunk in the chunks of dots() (vector_ops.hpp), each
 // in its own loop as before.
-template <bool Mixed>
+template <RowForm Form>
 void fcg_product_directions_rows(const CsrView& a, double beta, std::span<const double> z,
                                  std::span<const double> r, std::span<double> p,
-                                 std::span<double> q, double* out) {
+                                 std::span<double> q, double* out, offset_t row_lo) {
   const offset_t* rp = a.row_ptr.data();
   const index_t* col = a.col.data();
   const double* val = a.val.data();
   const double* zp = z.data();
   detail::chunked_sums(p.size(), kDotChunk, 2, out, [&](std::size_t lo, std::size_t hi, double* part) {
     for (std::size_t i = lo; i < hi; ++i) {
-      const double az = detail::row_sum<false, Mixed>(0.0, val, col, zp, rp[i], rp[i + 1]);
+      const double az = row_sum_as<false, Form>(0.0, val, col, zp, rp[i], rp[i + 1], row_lo);
       p[i] = zp[i] + beta * p[i];
       q[i] = az + beta * q[i];
     }
@@ -37,14 +37,14 @@ void fcg_product_directions_rows(const CsrView& a, double beta, std::span<const 
   });
 }
 
-// Mixed: the odd entry of each row without a branch (row_dot.hpp).
+// The rows' ends in the form row_plan chooses (row_dot.hpp).
 void fcg_product_directions(const CsrView& a, double beta, std::span<const double> z,
                             std::span<const double> r, std::span<double> p, std::span<double> q,
                             double* out) {
-  if (detail::mixed_parities(a.row_ptr.data(), a.rows))
-    fcg_product_directions_rows<true>(a, beta, z, r, p, q, out);
-  else
-    fcg_product_directions_rows<false>(a, beta, z, r, p, q, out);
+  const RowPlan plan = row_plan(a.row_ptr.data(), a.rows);
+  with_row_form(plan, [&](auto form) {
+    fcg_product_directions_rows<decltype(form)::value>(a, beta, z, r, p, q, out, plan.lo);
+  });
 }
 
 }  // namespace

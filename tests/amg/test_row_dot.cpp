@@ -223,3 +223,60 @@ TEST(RowDot, FirstSweepOfRangesOfEveryLengthIsThePlainSweepFromZero) {
     EXPECT_EQ(x, ref) << "single " << single;
   }
 }
+
+// Rows of 11-15 entries in a seed-like mix (trips of the pairs' loop 5-7), so row_plan
+// (row_dot.hpp) takes the fixed trip count of the window form; rows 50, 150, ... (1 %) hold
+// 0, 1, 3 or 30 entries, outside any window.
+std::vector<int> window_lengths(index_t n) {
+  const std::vector<int> mix = {11, 12, 12, 12, 12, 13, 13, 13, 13, 13, 13, 14, 14, 14, 15, 15};
+  const std::vector<int> outside = {0, 1, 3, 30};
+  std::vector<int> len(n);
+  for (index_t i = 0; i < n; ++i)
+    len[i] = i % 100 == 50 ? outside[(i / 100) % outside.size()] : mix[i % mix.size()];
+  return len;
+}
+
+// The window form of the products (double and float; an infinity at the last column of a row
+// of 12 entries, so the slots past its end read it again and their sums are inf or NaN, none of
+// them picked) is the plain loop's, bit for bit, the rows outside the window included; the
+// sweeps on these rows (the odd entry masked) too.
+TEST(RowDot, RowsOfAFixedTripCountAreThePlainLoop) {
+  constexpr index_t n = 6400;  // at least row_plan's kWindowRows
+  const pamg::CsrMatrix a = rows_of_lengths(n, window_lengths(n), 13);
+  const std::vector<float> val32(a.val.begin(), a.val.end());
+  std::vector<double> x = random_vector(a.rows, 14);
+  index_t twelve = 0;
+  while (a.row_ptr[twelve + 1] - a.row_ptr[twelve] != 12) ++twelve;
+  x[a.col[a.row_ptr[twelve + 1] - 1]] = std::numeric_limits<double>::infinity();
+  for (bool single : {false, true}) {
+    std::vector<double> y(a.rows);
+    pamg::spmv_dots(a.view(), single ? std::span<const float>(val32) : std::span<const float>(),
+                    x, y, {}, nullptr);
+    for (index_t i = 0; i < a.rows; ++i) {
+      const double ref =
+          single ? one_chain(a, val32.data(), x, i) : one_chain(a, a.val.data(), x, i);
+      ASSERT_EQ(std::memcmp(&y[i], &ref, sizeof ref) == 0 || (std::isnan(ref) && std::isnan(y[i])),
+                true)
+          << "row " << i << " of " << a.row_ptr[i + 1] - a.row_ptr[i] << " entries: " << y[i]
+          << " against " << ref << ", single " << single;
+    }
+    EXPECT_TRUE(std::isinf(y[twelve])) << y[twelve];
+  }
+  const pamg::SmootherBlocks sb = pamg::color_blocks(a.view(), 128);
+  const std::vector<double> inv = inverse_diagonal(a), b = random_vector(a.rows, 15);
+  for (bool single : {false, true}) {
+    std::vector<double> xs(a.rows, 0.0), ref(a.rows, 0.0);
+    for (bool forward : {true, false}) {
+      if (single) {
+        one_chain_sweep(a, val32.data(), inv, b, ref, sb, forward);
+        (forward ? pamg::gauss_seidel_forward(a.view(), val32, inv, b, xs, sb)
+                 : pamg::gauss_seidel_backward(a.view(), val32, inv, b, xs, sb));
+      } else {
+        one_chain_sweep(a, a.val.data(), inv, b, ref, sb, forward);
+        (forward ? pamg::gauss_seidel_forward(a.view(), inv, b, xs, sb)
+                 : pamg::gauss_seidel_backward(a.view(), inv, b, xs, sb));
+      }
+      EXPECT_EQ(xs, ref) << "single " << single << " forward " << forward;
+    }
+  }
+}
