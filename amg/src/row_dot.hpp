@@ -127,19 +127,9 @@ inline double row_sum_window(double s, const V* val, const C* col, const double*
   const offset_t rem = end - begin - lo;
   if (static_cast<U>(rem) > static_cast<U>(Slots)) [[unlikely]]
     return row_sum<Subtract, true>(s, val, col, x, begin, end);
-  const offset_t fixed = begin + lo;
-  offset_t k = begin;
-  for (; k + 2 <= fixed; k += 2) {
-    const double p0 = static_cast<double>(val[k]) * x[col[k]];
-    const double p1 = static_cast<double>(val[k + 1]) * x[col[k + 1]];
-    s = Subtract ? s - p0 : s + p0;
-    s = Subtract ? s - p1 : s + p1;
-  }
-  if (k < fixed) {  // lo odd: the same way for every row
-    const double p = static_cast<double>(val[k]) * x[col[k]];
-    s = Subtract ? s - p : s + p;
-    ++k;
-  }
+  // lo entries: row_sum's loop of pairs and its branch on an odd lo, taken alike by every row.
+  s = row_sum<Subtract>(s, val, col, x, begin, begin + lo);
+  offset_t k = begin + lo;
   // volatile: the sums must go through memory (a chain of selects would wait for every slot).
   volatile double sums[Slots + 1];
   sums[0] = s;
