@@ -2,8 +2,12 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
+
+#include "flow/conservative_preconditioner.hpp"
 
 #include "pamg/error.hpp"
 #include "pamg/particles/lsmps.hpp"
@@ -22,23 +26,14 @@ PressureForce pressure_force_from(std::string_view name, std::string_view what) 
 
 namespace {
 
-// A row's conditions on a pair's weight, r in l0: the first moment r (D) and the second r r^T
-// (its D(D+1)/2 distinct entries).
 template <int D>
-constexpr int conditions() { return D + D * (D + 1) / 2; }
+constexpr int conditions() { return moment_conditions<D>(); }
 
 template <int D>
-using Phi = Eigen::Matrix<double, conditions<D>(), 1>;
+using Phi = MomentRow<D>;
 
 template <int D>
-Phi<D> phi(const pp::Vec<D>& r) {
-  Phi<D> f;
-  int k = 0;
-  for (int a = 0; a < D; ++a) f[k++] = r[a];
-  for (int a = 0; a < D; ++a)
-    for (int b = a; b < D; ++b) f[k++] = r[a] * r[b];
-  return f;
-}
+Phi<D> phi(const pp::Vec<D>& r) { return moment_row<D>(r); }
 
 // What the conditions ask: no first moment, the identity as second moment.
 template <int D>
@@ -54,7 +49,9 @@ Phi<D> target() {
 
 template <int D>
 ConservativeGradient<D> conservative_gradient(const pp::NeighborList& nbr, std::span<const pp::Vec<D>> all, index_t n,
-                                              std::span<const pp::Vec<D>> gradient, double re, double l0) {
+                                              std::span<const pp::Vec<D>> gradient, double re, double l0,
+                                              bool two_level) {
+  const auto t0 = std::chrono::steady_clock::now();
   constexpr int K = conditions<D>();
   if (gradient.size() != static_cast<std::size_t>(nbr.size()) || static_cast<std::size_t>(nbr.rows) != all.size() ||
       n > nbr.rows)
@@ -134,12 +131,30 @@ ConservativeGradient<D> conservative_gradient(const pp::NeighborList& nbr, std::
     m.diagonal().array() += 1e-12 * (m.trace() + 1e-300);
     inverse[i] = m.completeOrthogonalDecomposition().pseudoInverse();
   }
+  // Block-Jacobi, plus (two_level) the coarse solve on aggregates (flow/conservative_preconditioner.hpp).
+  std::unique_ptr<MomentCoarseSpace<D>> coarse;
+  if (two_level && n > 0) {
+    std::vector<pp::Vec<D>> y(un);
+    for (std::size_t i = 0; i < un; ++i) y[i] = all[i] / l0;
+    // Cubes of 4 l0 (~45 particles): 389 iterations at 8.6x10^3 against 293 / 227 with 3 / 2.5 l0,
+    // whose coarse factor takes as long again / 3.5 times the whole solve (session 16, weights16).
+    coarse = std::make_unique<MomentCoarseSpace<D>>(nbr, n, y, r, s, partner, 4.0);
+    out.coarse_bytes = coarse->memory_bytes();
+    out.aggregates = coarse->aggregates();
+  }
   const auto precondition = [&](const Eigen::VectorXd& x, Eigen::VectorXd& z) {
-    for (std::size_t i = 0; i < un; ++i)
-      z.template segment<K>(static_cast<Eigen::Index>(K * i)) =
-          inverse[i] * x.template segment<K>(static_cast<Eigen::Index>(K * i));
+#pragma omp parallel for schedule(static)
+    for (index_t i = 0; i < n; ++i) {
+      const auto at = static_cast<Eigen::Index>(K * i);
+      z.template segment<K>(at) = inverse[static_cast<std::size_t>(i)] * x.template segment<K>(at);
+    }
+    if (coarse)
+      coarse->add_correction({x.data(), static_cast<std::size_t>(x.size())},
+                             {z.data(), static_cast<std::size_t>(z.size())});
   };
-  // Preconditioned conjugate gradients to 1e-12 of |b|.
+  // Preconditioned conjugate gradients to 1e-12 of |b|, beta in the flexible form
+  // z_new . (r_new - r_old) / (z_old . r_old) with r_new - r_old = -alpha w (the same for a fixed
+  // preconditioner, robust to its rounding).
   Eigen::VectorXd res = b, z(size), dir(size), w(size);
   precondition(res, z);
   dir = z;
@@ -152,9 +167,9 @@ ConservativeGradient<D> conservative_gradient(const pp::NeighborList& nbr, std::
     lambda += alpha * dir;
     res -= alpha * w;
     precondition(res, z);
-    const double rz_new = res.dot(z);
-    dir = z + (rz_new / rz) * dir;
-    rz = rz_new;
+    const double beta = -alpha * z.dot(w) / rz;
+    rz = res.dot(z);
+    dir = z + beta * dir;
     ++out.iterations;
   }
 
@@ -181,6 +196,7 @@ ConservativeGradient<D> conservative_gradient(const pp::NeighborList& nbr, std::
     out.residual = std::max(out.residual, cond.cwiseAbs().maxCoeff());
   }
   out.correction = a2 > 0.0 ? std::sqrt(c2 / a2) : 0.0;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!(out.residual < 1e-8))
     throw Error("conservative gradient: the rows' linear-consistency conditions are met only to " +
                 std::to_string(out.residual) + " after " + std::to_string(out.iterations) +
@@ -206,9 +222,9 @@ void apply_conservative_gradient(const pp::NeighborList& nbr, const Conservative
 }
 
 template ConservativeGradient<2> conservative_gradient<2>(const pp::NeighborList&, std::span<const pp::Vec<2>>, index_t,
-                                                          std::span<const pp::Vec<2>>, double, double);
+                                                          std::span<const pp::Vec<2>>, double, double, bool);
 template ConservativeGradient<3> conservative_gradient<3>(const pp::NeighborList&, std::span<const pp::Vec<3>>, index_t,
-                                                          std::span<const pp::Vec<3>>, double, double);
+                                                          std::span<const pp::Vec<3>>, double, double, bool);
 template void apply_conservative_gradient<2>(const pp::NeighborList&, const ConservativeGradient<2>&, index_t,
                                              std::span<const double>, std::span<pp::Vec<2>>);
 template void apply_conservative_gradient<3>(const pp::NeighborList&, const ConservativeGradient<3>&, index_t,

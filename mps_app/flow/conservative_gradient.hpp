@@ -14,9 +14,10 @@
 // sum_j a_ij r_ij r_ij^T = I (a linear p its gradient), D + D(D+1)/2 conditions a row. The
 // correction solves the rows' conditions together (they share the pairs): a Lagrange multiplier
 // per row and condition, by conjugate gradients on the normal equations, matrix-free, with the
-// rows' diagonal blocks as preconditioner (the construction of Chiu, Wang, Hu & Jameson 2012 for
-// conservative meshless schemes, with central pairs). Liquid pairs seen from one side only (line
-// of sight) are counted and treated as a mirror's.
+// rows' diagonal blocks and a coarse solve on aggregates as preconditioner
+// (flow/conservative_preconditioner.hpp); the construction of Chiu, Wang, Hu &
+// Jameson 2012 for conservative meshless schemes, with central pairs. Liquid pairs seen from one
+// side only (line of sight) are counted and treated as a mirror's.
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -38,18 +39,24 @@ template <int D>
 struct ConservativeGradient {
   std::vector<particles::Vec<D>> pair;  // per neighbour entry q (nbr.col): a_ij r_ij (zero in rows >= n)
   int iterations = 0;                   // conjugate-gradient iterations of the correction
+  int aggregates = 0;                   // of the preconditioner's coarse space (0: block-Jacobi alone)
+  double coarse_bytes = 0.0;            // the coarse matrix and its factor while the solve ran
+  double seconds = 0.0;                 // wall time of the whole construction
   double residual = 0.0;                // largest violation of a row's conditions (in l0 units)
   double correction = 0.0;              // rms of a - a0 over rms of a0, the pairs
   long long pairs = 0, wall_terms = 0, one_sided = 0;
 };
 
 // all: the liquid particles (first n) then the mirrors; nbr: their visible neighbours (rows >= n
-// empty); gradient: the LSMPS coefficients on nbr; re the radius, l0 the spacing. Throws
-// pamg::Error when the conditions cannot be met to 1e-8 (a row without enough neighbours).
+// empty); gradient: the LSMPS coefficients on nbr; re the radius, l0 the spacing; two_level: the
+// aggregates' coarse solve beside block-Jacobi (flow/conservative_preconditioner.hpp; false:
+// block-Jacobi alone, session 16's first form). Throws pamg::Error when the conditions cannot be
+// met to 1e-8 (a row without enough neighbours).
 template <int D>
 ConservativeGradient<D> conservative_gradient(const particles::NeighborList& nbr,
                                               std::span<const particles::Vec<D>> all, index_t n,
-                                              std::span<const particles::Vec<D>> gradient, double re, double l0);
+                                              std::span<const particles::Vec<D>> gradient, double re, double l0,
+                                              bool two_level = true);
 
 // out_i = sum_j a_ij r_ij (p_j + p_i) over the rows i < n (zero beyond); p and out over `all`.
 template <int D>

@@ -1,5 +1,6 @@
 #include "flow/memory.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <numbers>
 
@@ -9,7 +10,8 @@
 namespace pamg::mps::flow {
 
 FlowMemoryEstimate estimate_flow_memory(int dimension, long long particles, double radius,
-                                        const std::string& backend, int threads, int systems) {
+                                        const std::string& backend, int threads, int systems,
+                                        bool conservative_weights) {
   if (dimension != 2 && dimension != 3)
     throw Error("estimate_flow_memory: dimension must be 2 or 3");
   if (particles < 0 || !(radius > 0.0) || systems < 0)
@@ -57,8 +59,22 @@ FlowMemoryEstimate estimate_flow_memory(int dimension, long long particles, doub
   // three angles; 1.15 after 12 steps at 8.6x10^3 on 1 thread). 1.4 bounds every whole
   // quasi-static run measured, 8.6x10^3 to 2x10^5 (estimate / peak 1.25-1.53; test_flow_memory.cpp).
   const double retention = 1.4;
+  // The conservative pressure weights (flow/conservative_gradient.cpp), on top of the step's
+  // peak: their solve holds per neighbour entry r_ij (D doubles), the kernel weight, a0 and the
+  // partner (48 B in 3D) and keeps the pair term a_ij r_ij (24 B); per particle K = 9 conditions
+  // (5 in 2D): the row's K x K inverse block and six vectors of K (CG), 9 * 15 * 8 ~ 1.1 KB, and
+  // the preconditioner's coarse matrix and factor (flow/conservative_preconditioner.hpp;
+  // printed by the frozen run: 34 MB at 8.6x10^3, 172 MB at 3.0x10^4: 3.95 and 5.69 KB a
+  // particle, the factor's fill growing as n^0.29). Made once per frozen layout, not retained
+  // over steps (no factor).
+  const int conditions = dimension + dimension * (dimension + 1) / 2;
+  const double coarse_per_particle = n > 0.0 ? 3950.0 * std::pow(n / 8608.0, 0.29) : 0.0;
+  const double weights_bytes =
+      conservative_weights ? n * (neighbours * (8.0 * (dimension + 3) + 8.0 * dimension) +
+                                  8.0 * conditions * (conditions + 6) + coarse_per_particle)
+                           : 0.0;
   f.base = process + application;
-  f.bytes = f.base + retention * (solvers + particle_bytes);
+  f.bytes = f.base + retention * (solvers + particle_bytes) + weights_bytes;
   f.known = true;
   char buf[360];
   std::snprintf(buf, sizeof buf,
@@ -67,6 +83,10 @@ FlowMemoryEstimate estimate_flow_memory(int dimension, long long particles, doub
                 neighbours, particle_bytes / 1e9, systems, backend.c_str(), solvers / 1e9,
                 one.basis.c_str(), retention);
   f.detail = buf;
+  if (conservative_weights) {
+    std::snprintf(buf, sizeof buf, "; the conservative pressure weights %.3g GB", weights_bytes / 1e9);
+    f.detail += buf;
+  }
   return f;
 }
 

@@ -15,8 +15,11 @@ struct FlowMemoryEstimate {
 
 // For `particles` fluid particles with operator radius `radius` (in l0) in `dimension` 2 or 3,
 // holding `systems` implicit systems of one row per particle with `backend` between steps (the
-// flow solver: viscous and pressure; the hybrid's diffusion: one, or none when it is explicit).
+// flow solver: viscous and pressure; the hybrid's diffusion: one, or none when it is explicit);
+// conservative_weights: the step's pressure force is FlowParams::pressure_force = conservative
+// (the weights' solve at the first step and the weights kept: flow/conservative_gradient.hpp).
 FlowMemoryEstimate estimate_flow_memory(int dimension, long long particles, double radius,
-                                        const std::string& backend, int threads, int systems = 2);
+                                        const std::string& backend, int threads, int systems = 2,
+                                        bool conservative_weights = false);
 
 }  // namespace pamg::mps::flow

@@ -25,7 +25,8 @@ double axial_moment(const Vec<3>& force, const Vec<3>& moment, const Vec<3>& cen
 
 WallForceSplit wall_force_split(const pp::Walls<3>& walls, const FlowParams<3>& P, std::span<const Vec<3>> x,
                                 std::span<const Vec<3>> u, std::span<const Vec<3>> ustar_in,
-                                std::span<const double> p, double volume) {
+                                std::span<const double> p, double volume,
+                                std::span<const Vec<3>> step_pairs) {
   const auto un = x.size();
   if (u.size() != un || p.size() != un || (!ustar_in.empty() && ustar_in.size() != un))
     throw Error("wall force: " + std::to_string(un) + " positions but " + std::to_string(u.size()) +
@@ -54,10 +55,17 @@ WallForceSplit wall_force_split(const pp::Walls<3>& walls, const FlowParams<3>& 
   auto c = pp::lsmps_coefficients<3>(all, nbr, lp, roles);  // its Laplacian guarded in place (memory)
   // The step's pressure gradient (FlowParams::pressure_force): the conservative pair weights take
   // g's place in the pressure terms (flow/conservative_gradient.hpp), LSMPS's stay in the closure.
+  // The step's weights when given (the same layout, walls and radius: the same stencil).
   std::vector<Vec<3>> conservative_pairs;
-  if (P.pressure_force == PressureForce::conservative)
+  const bool conservative = P.pressure_force == PressureForce::conservative;
+  if (conservative && !step_pairs.empty() && step_pairs.size() != static_cast<std::size_t>(nbr.size()))
+    throw Error("wall force: the step's conservative weights hold " + std::to_string(step_pairs.size()) +
+                " entries, the layout's stencil " + std::to_string(nbr.size()));
+  if (conservative && step_pairs.empty())
     conservative_pairs = conservative_gradient<3>(nbr, all, n, c.gradient, re, l0).pair;
-  const std::vector<Vec<3>>& pressure_g = conservative_pairs.empty() ? c.gradient : conservative_pairs;
+  const std::span<const Vec<3>> pressure_g =
+      !conservative ? std::span<const Vec<3>>(c.gradient)
+                    : (step_pairs.empty() ? std::span<const Vec<3>>(conservative_pairs) : step_pairs);
   double n0 = 0.0, lambda0 = 0.0;
   lattice_moments<3>(l0, re, n0, lambda0);
   std::vector<AffineImage> neumann(mirrors.size());

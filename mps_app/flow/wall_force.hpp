@@ -74,10 +74,14 @@ struct WallForceSplit {
 
 // x: the layout; u: u^n (the incremental closure's viscous wall term, and the plain step's u*
 // when ustar is empty); ustar: the predicted velocity of the last step; p: the pressure;
-// volume: of one particle (l0^3). Throws pamg::Error for sizes that disagree or a free surface.
+// volume: of one particle (l0^3); conservative_pairs (pressure_force conservative only): the
+// step's weights on this layout (FlowSolver::conservative_weights().pair, the same stencil), or
+// empty: solved for here (flow/conservative_gradient.hpp). Throws pamg::Error for sizes that
+// disagree (the weights' too) or a free surface.
 WallForceSplit wall_force_split(const particles::Walls<3>& walls, const FlowParams<3>& params,
                                 std::span<const Vec<3>> x, std::span<const Vec<3>> u,
-                                std::span<const Vec<3>> ustar, std::span<const double> p, double volume);
+                                std::span<const Vec<3>> ustar, std::span<const double> p, double volume,
+                                std::span<const Vec<3>> conservative_pairs = {});
 
 // The moment about the axis through `centre` of a force F with moment M about the origin.
 double axial_moment(const Vec<3>& force, const Vec<3>& moment, const Vec<3>& centre, const Vec<3>& axis);

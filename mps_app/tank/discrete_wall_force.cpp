@@ -28,10 +28,12 @@ flow::FlowParams<3> frozen_flow_params(const Scene& s, const TankState& st) {
 }
 
 WallForceTorque wall_force_torque(const TankState& st, const flow::FlowParams<3>& fp,
-                                  std::span<const pp::Vec<3>> predicted) {
+                                  std::span<const pp::Vec<3>> predicted,
+                                  std::span<const pp::Vec<3>> conservative_pairs) {
   const TankGeometry& g = st.geometry;
   const double volume = st.spacing * st.spacing * st.spacing;
-  const auto split = flow::wall_force_split(g.walls, fp, st.position, st.velocity, predicted, st.pressure, volume);
+  const auto split = flow::wall_force_split(g.walls, fp, st.position, st.velocity, predicted, st.pressure, volume,
+                                              conservative_pairs);
   const pp::Vec<3> centre = pp::Vec<3>::Zero(), axis = pp::Vec<3>::UnitZ();
   const auto pressure = [&](const flow::ForceAndMoment& f) {
     return flow::axial_moment(f.pressure_force, f.pressure_moment, centre, axis);

@@ -51,9 +51,12 @@ struct WallForceTorque {
 flow::FlowParams<3> frozen_flow_params(const Scene& s, const TankState& state);
 
 // On the state's layout, velocity (u^n) and pressure; predicted: the last step's u* (empty: the
-// state's velocity), fp: the step's parameters.
+// state's velocity), fp: the step's parameters; conservative_pairs: the step's conservative
+// pressure weights on this layout (flow::FlowSolver::conservative_weights().pair; empty: made
+// again, as flow::wall_force_split does).
 WallForceTorque wall_force_torque(const TankState& state, const flow::FlowParams<3>& fp,
-                                  std::span<const pp::Vec<3>> predicted);
+                                  std::span<const pp::Vec<3>> predicted,
+                                  std::span<const pp::Vec<3>> conservative_pairs = {});
 
 // The mean over the angles of a frozen-rotor run (parts by name, as the first's).
 WallForceTorque mean_wall_force(const std::vector<WallForceTorque>& per_angle);

@@ -83,7 +83,8 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
       write_obj(o.out + "/tank.obj", st.geometry.walls);
       pp::write_walls_vtu<3>(o.out + "/tank_walls.vtu", st.geometry.walls);
       const auto memory =
-          flow::estimate_flow_memory(3, static_cast<long long>(st.position.size()), s.radius, s.pressure_solver, 1);
+          flow::estimate_flow_memory(3, static_cast<long long>(st.position.size()), s.radius, s.pressure_solver, 1,
+                                     2, s.qs_pressure_force == "conservative");
       if (memory.known) {
         tot.memory.estimate = memory.bytes;
         if (o.progress) std::fprintf(stderr, "tank: expected peak memory %.3f GB (%s)\n", memory.bytes / 1e9, memory.detail.c_str());
@@ -163,8 +164,9 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
       if (fi.step.conservative_iterations > 0 && o.progress) {
         const auto& cw = solver.conservative_weights();
         std::fprintf(stderr, "tank quasi-static: conservative pressure weights: %lld pairs, %lld wall terms, %lld one-sided, "
-                     "%d CG iterations, conditions met to %.1e, correction %.3f of the LSMPS weights\n", cw.pairs,
-                     cw.wall_terms, cw.one_sided, cw.iterations, cw.residual, cw.correction);
+                     "%d CG iterations (%.3g s; %d aggregates, %.3g MB), conditions met to %.1e, correction %.3f of "
+                     "the LSMPS weights\n", cw.pairs, cw.wall_terms, cw.one_sided, cw.iterations, cw.seconds,
+                     cw.aggregates, cw.coarse_bytes / 1e6, cw.residual, cw.correction);
       }
       ++tot.steps;
       tot.step_seconds += fi.step.seconds;
@@ -209,7 +211,9 @@ int run_quasi_static(const Scene& s, const RunOptions& o) {
         a.tank = tank_torque(s, st);
       }
       // The wall torque as the step's momentum equation sees it (tank/discrete_wall_force.hpp).
-      if (last) a.wall_force = wall_force_torque(st, fp, solver.predicted());
+      // The step's conservative weights on this layout: the split does not solve for them again.
+      if (last)
+        a.wall_force = wall_force_torque(st, fp, solver.predicted(), solver.conservative_weights().pair);
       steps_csv << a.angle * 180 / std::numbers::pi << ',' << n << ',' << a.impeller.drive << ','
                 << a.impeller.drive_pressure << ',' << a.impeller.drive_viscous << ',' << a.tank.total << ','
                 << a.control[0].drive << ',' << a.control[1].drive << ',' << fi.max_change / tip_speed << ',' << growth

@@ -30,7 +30,7 @@ struct JitteredBox {
   flow::ConservativeGradient<D> g;
   double l0 = 0.0;
   pamg::index_t n = 0;
-  explicit JitteredBox(int m, double jitter) {
+  explicit JitteredBox(int m, double jitter, bool two_level = true) {
     l0 = 1.0 / m;
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> d(-jitter * l0, jitter * l0);
@@ -55,7 +55,7 @@ struct JitteredBox {
     lp.re = re;
     lp.ill_conditioned = pp::IllConditioned::pseudo_inverse;
     c = pp::lsmps_coefficients<D>(all, nbr, lp, roles);
-    g = flow::conservative_gradient<D>(nbr, all, n, c.gradient, re, l0);
+    g = flow::conservative_gradient<D>(nbr, all, n, c.gradient, re, l0, two_level);
   }
   // The largest |G p - exact| over the liquid, by |exact|'s scale `scale`, with the mirrors
   // carrying the field's own values (no wall closure in the way).
@@ -142,6 +142,29 @@ void check_box(int m) {
 
 TEST(ConservativeForce, ExactForALinearPressureAndItsPairsCancel2D) { check_box<2>(14); }
 TEST(ConservativeForce, ExactForALinearPressureAndItsPairsCancel3D) { check_box<3>(7); }
+
+// The weights' solve (session 16, weights16): block-Jacobi alone needs iterations that grow with
+// the layout's width (smooth multipliers of fourth-order energy); with the aggregates' coarse solve
+// (flow/conservative_preconditioner.hpp) the same conditions are met to the same tolerance in
+// fewer (on this 10^3 box 209 against 314, 27 aggregates; on the tank 389 against 912 at 8.6x10^3,
+// 651 against 2954 at 3.0x10^4), and the weights are the same to the solve's tolerance.
+TEST(ConservativeForce, TwoLevelMeetsTheSameConditionsInFewerIterations) {
+  const JitteredBox<3> jacobi(10, 0.25, false), two_level(10, 0.25, true);
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t q = 0; q < jacobi.g.pair.size(); ++q) {
+    diff = std::max(diff, (jacobi.g.pair[q] - two_level.g.pair[q]).norm());
+    scale = std::max(scale, jacobi.g.pair[q].norm());
+  }
+  std::printf("3D jittered box, 10 per side: block-Jacobi %d iterations (conditions %.1e), two-level %d (%.1e, %d "
+              "aggregates); largest weight difference %.1e of the largest weight\n", jacobi.g.iterations,
+              jacobi.g.residual, two_level.g.iterations, two_level.g.residual, two_level.g.aggregates, diff / scale);
+  EXPECT_LT(two_level.g.residual, 1e-8);
+  EXPECT_LT(jacobi.g.residual, 1e-8);
+  EXPECT_LT(10 * two_level.g.iterations, 8 * jacobi.g.iterations);
+  EXPECT_LT(diff, 1e-8 * scale);
+  EXPECT_GT(two_level.g.aggregates, 0);
+  EXPECT_EQ(jacobi.g.aggregates, 0);
+}
 
 TEST(ConservativeForce, NamesAreReadAndAFreeSurfaceIsRefused) {
   EXPECT_EQ(flow::pressure_force_from("lsmps", "k"), flow::PressureForce::lsmps);

@@ -51,6 +51,22 @@ TEST(FlowMemory, BoundsTheQuasiStaticTanksMeasuredPeaks) {
   }
 }
 
+// The conservative pressure weights (quasi_static.pressure_force = "conservative") are counted:
+// the estimate grows by them and bounds the conservative frozen runs' measured peaks (session 16,
+// 1 thread: cons16's 279 MB / 1.031 GB at 8.6x10^3 / 3.0x10^4 solved them twice, weights16's
+// 238 MB at 8.6x10^3 once; docs/history/tank-log.md).
+TEST(FlowMemory, CountsTheConservativePressureWeights) {
+  const auto plain = flow::estimate_flow_memory(3, 30'236, 3.1, "pa-amg", 1);
+  const auto conservative = flow::estimate_flow_memory(3, 30'236, 3.1, "pa-amg", 1, 2, true);
+  ASSERT_TRUE(plain.known && conservative.known);
+  EXPECT_GT(conservative.bytes, plain.bytes + 0.1e9);  // ~10 KB a particle at the least
+  EXPECT_NE(conservative.detail.find("conservative pressure weights"), std::string::npos) << conservative.detail;
+  EXPECT_EQ(plain.detail.find("conservative"), std::string::npos) << plain.detail;
+  const std::pair<long long, double> measured[] = {{8'608, 279e6}, {30'236, 1.031e9}};
+  for (const auto& [particles, peak] : measured)
+    EXPECT_GE(flow::estimate_flow_memory(3, particles, 3.1, "pa-amg", 1, 2, true).bytes, peak) << particles;
+}
+
 TEST(FlowMemory, UnknownForADirectSolverAndRefusesBadArguments) {
   EXPECT_FALSE(flow::estimate_flow_memory(3, 1000, 3.1, "direct", 1).known);
   EXPECT_THROW(flow::estimate_flow_memory(4, 1000, 3.1, "pa-amg", 1), pamg::Error);

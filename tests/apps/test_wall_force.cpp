@@ -12,7 +12,9 @@
 #include <cstdio>
 #include <random>
 
+#include "flow/frozen.hpp"
 #include "flow/wall_force.hpp"
+#include "pamg/error.hpp"
 #include "tank/discrete_wall_force.hpp"
 #include "tank/fill.hpp"
 #include "tank_manufactured.hpp"
@@ -177,6 +179,26 @@ TEST(WallForce, TheConservativeFormsFacesCarryTheLiquidsWholePressureForce) {
   EXPECT_LT(moment, 1e-13);
   EXPECT_LT(cons.self_symmetric.pressure_force.norm(), 1e-9 * faces);
   EXPECT_GT(moment_lsmps, 1e-4);
+  // The step's own weights on this layout (a frozen step made them) give the same split without
+  // solving again; weights of another stencil are refused.
+  {
+    auto frozen = fp;
+    frozen.incremental = true;
+    flow::FlowSolver<3> solver(walls, frozen, x, u);
+    std::vector<std::uint8_t> reference(x.size(), 0);
+    reference[x.size() / 2] = 1;  // the closed box's one pressure reference
+    solver.set_pressure_outlet(reference);
+    EXPECT_GT(flow::frozen_step<3>(solver, x).step.conservative_iterations, 0);
+    const auto& pairs = solver.conservative_weights().pair;
+    const auto reused = flow::wall_force_split(walls, fp, x, u, {}, p, volume, pairs);
+    for (std::size_t q = 0; q < cons.polygon_symmetric.size(); ++q)
+      EXPECT_NEAR((reused.polygon_symmetric[q].pressure_force - cons.polygon_symmetric[q].pressure_force).norm(), 0.0,
+                  1e-12 * faces) << q;
+    EXPECT_NEAR((reused.liquid_symmetric.pressure_moment - cons.liquid_symmetric.pressure_moment).norm(), 0.0,
+                1e-12 * faces);
+    const std::vector<V3> short_pairs(pairs.begin(), pairs.end() - 1);
+    EXPECT_THROW(flow::wall_force_split(walls, fp, x, u, {}, p, volume, short_pairs), pamg::Error);
+  }
 
   const double p0 = 7.0;
   const auto constant = flow::wall_force_split(walls, fp, x, u, {}, std::vector<double>(x.size(), p0), volume);
