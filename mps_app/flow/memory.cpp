@@ -64,11 +64,12 @@ FlowMemoryEstimate estimate_flow_memory(int dimension, long long particles, doub
   // partner (48 B in 3D) and keeps the pair term a_ij r_ij (24 B); per particle K = 9 conditions
   // (5 in 2D): the row's K x K inverse block and six vectors of K (CG), 9 * 15 * 8 ~ 1.1 KB, and
   // the preconditioner's coarse matrix and factor (flow/conservative_preconditioner.hpp;
-  // printed by the frozen run: 34 MB at 8.6x10^3, 172 MB at 3.0x10^4: 3.95 and 5.69 KB a
-  // particle, the factor's fill growing as n^0.29). Made once per frozen layout, not retained
-  // over steps (no factor).
+  // printed by the frozen run: 34 MB at 8.6x10^3, 172 MB at 3.0x10^4, 1.39 GB at 1.2x10^5: 3.95,
+  // 5.69 and 11.6 KB a particle, the factor's fill growing faster than the particles: n^0.41
+  // through the ends, above the middle). Made once per frozen layout, not retained over steps
+  // (no factor).
   const int conditions = dimension + dimension * (dimension + 1) / 2;
-  const double coarse_per_particle = n > 0.0 ? 3950.0 * std::pow(n / 8608.0, 0.29) : 0.0;
+  const double coarse_per_particle = n > 0.0 ? 3950.0 * std::pow(n / 8608.0, 0.41) : 0.0;
   const double weights_bytes =
       conservative_weights ? n * (neighbours * (8.0 * (dimension + 3) + 8.0 * dimension) +
                                   8.0 * conditions * (conditions + 6) + coarse_per_particle)
