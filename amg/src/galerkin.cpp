@@ -47,6 +47,21 @@ inline void insertion_sort(index_t* sc, double* sv, offset_t n) {
 constexpr offset_t kRankSortMax = 32, kSortPad = 32;
 constexpr index_t kPrefetchRows = 16;  // the prefetch distance of both kernels, in coarse rows
 
+// The first cache lines (24 entries: most rows of particle matrices, every row of a stencil) of
+// the columns and values of coarse row ic's fine rows, which both kernels read kPrefetchRows later.
+inline void prefetch_member_rows(const index_t* first, const index_t* member,
+                                 const offset_t* row_ptr, const index_t* fine_col,
+                                 const double* fine_val, index_t ic) {
+  for (index_t m = first[ic]; m < first[ic + 1]; ++m) {
+    const offset_t k0 = row_ptr[member[m]];
+    __builtin_prefetch(fine_col + k0);
+    __builtin_prefetch(fine_col + k0 + 16);
+    __builtin_prefetch(fine_val + k0);
+    __builtin_prefetch(fine_val + k0 + 8);
+    __builtin_prefetch(fine_val + k0 + 16);
+  }
+}
+
 // Coarse rows [begin, end) appended to col/val, each sorted by column; their lengths go to
 // len[ic]. where[J] is the position of coarse column J in col if J is in the current row; any
 // value below col.size() at the row's start is stale (an earlier row), so where needs setting
@@ -74,22 +89,12 @@ void build_rows(const CsrView& a, const Aggregates& agg, const std::vector<index
   thread_local std::vector<index_t> scratch_col;
   thread_local std::vector<double> scratch_val;
   for (index_t ic = begin; ic < end; ++ic) {
-    // The fine rows of the coarse row kPrefetchRows ahead: its first member's rows follow the
-    // last ones, but its partner is anywhere up to a grid line or two away, and its entries
-    // came from memory. Their first cache lines of columns and values (24 entries; most rows
-    // of particle matrices, every row of a stencil). The seed's products, CMake builds in
-    // alternating processes, best of 15 calls (log, "Session 12: the Galerkin kernel"): fine ->
-    // pairs 0.097-0.099 s CPU (main), 0.082-0.089 (rank sort), 0.075-0.078 (and this); pairs ->
-    // quads 0.042-0.043, 0.039-0.041, 0.032-0.034. 2D 5-point: unchanged.
+    // A coarse row's partner is anywhere up to a grid line or two away and its entries come
+    // from memory. The seed's products, best of 15 calls (log, "Session 12: the Galerkin
+    // kernel"): fine -> pairs 0.097-0.099 s CPU (main), 0.082-0.089 (rank sort), 0.075-0.078
+    // (and this prefetch); pairs -> quads 0.042-0.043, 0.039-0.041, 0.032-0.034.
     if (ic + kPrefetchRows < end)
-      for (index_t m = first[ic + kPrefetchRows]; m < first[ic + kPrefetchRows + 1]; ++m) {
-        const offset_t k0 = row_ptr[member[m]];
-        __builtin_prefetch(fine_col + k0);
-        __builtin_prefetch(fine_col + k0 + 16);
-        __builtin_prefetch(fine_val + k0);
-        __builtin_prefetch(fine_val + k0 + 8);
-        __builtin_prefetch(fine_val + k0 + 16);
-      }
+      prefetch_member_rows(first, member, row_ptr, fine_col, fine_val, ic + kPrefetchRows);
     const auto row_start = static_cast<offset_t>(col.size());
     offset_t bound = 0;
     for (index_t m = first[ic]; m < first[ic + 1]; ++m)
@@ -200,14 +205,7 @@ void build_rows_dense(const CsrView& a, const Aggregates& agg, const std::vector
   thread_local std::vector<double> sorted_val;
   for (index_t ic = begin; ic < end; ++ic) {
     if (ic + kPrefetchRows < end)
-      for (index_t m = first[ic + kPrefetchRows]; m < first[ic + kPrefetchRows + 1]; ++m) {
-        const offset_t k0 = row_ptr[member[m]];
-        __builtin_prefetch(fine_col + k0);
-        __builtin_prefetch(fine_col + k0 + 16);
-        __builtin_prefetch(fine_val + k0);
-        __builtin_prefetch(fine_val + k0 + 8);
-        __builtin_prefetch(fine_val + k0 + 16);
-      }
+      prefetch_member_rows(first, member, row_ptr, fine_col, fine_val, ic + kPrefetchRows);
     offset_t bound = 0;
     for (index_t m = first[ic]; m < first[ic + 1]; ++m)
       bound += row_ptr[member[m] + 1] - row_ptr[member[m]];
